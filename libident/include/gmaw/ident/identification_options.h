@@ -50,7 +50,10 @@ struct IdentificationOptions {
   // transient of re-ignition or of the bridge, and the delay of the
   // switching detection) and at its end (the bridge's rupture and the
   // arc's collapse announce themselves before the threshold is crossed).
-  // The model is still simulated through them.
+  // The model is still simulated through them. A sample is left out when
+  // it lies less than exclude_after_switch_s after the segment's first
+  // sample or less than exclude_before_switch_s before its last; one
+  // exactly at the edge stays in.
   double exclude_after_switch_s = 50e-6;
   double exclude_before_switch_s = 20e-6;
 

@@ -19,16 +19,27 @@
 //                 + (R_1 + R_2) iint i + alpha_k + beta_k (t - t_a),
 //             Y = iint E_W - R_L iint i - L int i,   tau = R_2 C
 //    linear in (R_arc, E_ac) and in (tau, tau R_1, R_1 + R_2), with alpha_k,
-//    beta_k per segment standing for the unknown state at t_a. The short
-//    circuit's start is then checked against three longer time constants
-//    tau by the output-error cost, the best kept.
+//    beta_k per segment standing for the unknown state at t_a. For the short
+//    circuit a second start comes from the capacitor's response expanded
+//    for short circuits short beside R2 C (v_c ~ K int i - K^2 G2 iint i,
+//    K = 1/C, G2 = 1/R2), where the first one loses tau to the noise; the
+//    start with the lower output-error cost is kept.
 // 2. Optional (options.global_search): NLopt's CRS2 within physical bounds
 //    on ln(theta), on at most 24 segments, each segment's initial current
 //    solved in closed form (the prediction is affine in it).
-// 3. Output-error refinement with Ceres (Levenberg-Marquardt): one residual
-//    block per segment whose parameter blocks are ln(theta) and the
-//    segment's initial current; DENSE_SCHUR eliminates the initial
-//    currents. Derivatives exact (identification_sensitivity.h).
+// 3. Output-error refinement with Ceres (Levenberg-Marquardt, one thread):
+//    one residual block per segment whose parameter blocks are theta and
+//    the segment's initial current; DENSE_SCHUR eliminates the initial
+//    currents. Derivatives exact (identification_sensitivity.h). Each
+//    block hands Ceres its rows compressed to the Cholesky factor R of
+//    [J r]^T [J r] (p + 2 rows, the same step, gradient and cost as the
+//    hundreds of rows it stands for). Ceres moves ln(theta), except the
+//    short circuit's R2, moved as its conductance 1/R2 (the current through
+//    R2 is linear in it); the short circuit is kept to its physical box,
+//    and a parameter that reaches a bound is held there while its gradient
+//    points out of the box. The fit has converged when a step lowers the
+//    sum of squares by less than options.converged_cost_change noise
+//    variances.
 // 4. Uncertainty: with J the Jacobian at the optimum, the initial currents
 //    eliminated segment by segment (Schur complement S of the nuisance),
 //      Cov(ln theta) = s^2 S^-1,   s^2 = sum r^2 / (N - p - m)
