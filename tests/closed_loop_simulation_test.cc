@@ -159,18 +159,20 @@ TEST_F(ClosedLoopTest, ADetectorThatNeverSeesAShortCircuitMissesThemAll) {
   EXPECT_TRUE(ClosedLoopResultsToJson(r)["short_circuit"]["detection"]["delay_mean_s"].is_null());
 }
 
-TEST_F(ClosedLoopTest, ASlowerGradientFilterDetectsLateOrNotAtAll) {
+TEST_F(ClosedLoopTest, ASlowerGradientFilterDetectsLater) {
   // Ten times the time constant: the short circuit's gradient, which the
   // arc's PID holds down once the current leaves its ramp, passes G_sc
-  // late, if ever; those it does see are seen later.
+  // later through the slower filter, or not at all.
   ControllerConfig slow = table_;
   controller::SetGradientFilter(slow.detector, 200e-6, 1.0 / table_.control_rate_Hz);
   const ClosedLoopResults fast = SimulateClosedLoop(model_, table_, NoiseFree()).results;
   const ClosedLoopResults late = SimulateClosedLoop(model_, slow, NoiseFree()).results;
-  EXPECT_GT(late.short_circuit.late + late.short_circuit.missed, 0u);
+  ASSERT_GT(fast.short_circuit.detected, 0u);
   if (late.short_circuit.detected > 0) {
     EXPECT_GT(late.short_circuit.detection_delay_mean_s,
               fast.short_circuit.detection_delay_mean_s);
+  } else {
+    EXPECT_GT(late.short_circuit.missed, 0u);
   }
 }
 

@@ -61,8 +61,8 @@ TEST(ControlSpec, OmittedKeysTakeTheDocumentedDefaults) {
   EXPECT_EQ(spec.floor_current_A, 0);
   EXPECT_EQ(spec.switching.u_arc_threshold_V, 14.4);
   EXPECT_EQ(spec.switching.gradient_filter_time_s, 20e-6);
-  // "Significantly positive": half the short circuit's own ramp.
-  EXPECT_EQ(spec.switching.short_circuit_gradient_A_per_s, 30000);
+  // "Significantly positive": a quarter of the short circuit's own ramp.
+  EXPECT_EQ(spec.switching.short_circuit_gradient_A_per_s, 15000);
   EXPECT_EQ(spec.switching.arc_gradient_A_per_s, 0);
 }
 

@@ -62,7 +62,7 @@ TEST(ControllerConfig, CarriesTheSpecAtTheControlRate) {
   // tau = 20 us at T = 10 us: a_g = 2/3, b_g = 1/(30 us).
   EXPECT_EQ(c.detector.gradient_a, static_cast<float>(2.0 / 3.0));
   EXPECT_EQ(c.detector.gradient_b_per_s, static_cast<float>(1.0 / 30e-6));
-  EXPECT_EQ(c.detector.short_circuit_gradient_A_per_s, 30000.0f);
+  EXPECT_EQ(c.detector.short_circuit_gradient_A_per_s, 15000.0f);
 }
 
 TEST(ControllerConfig, CarriesEachPhasesGainsAsTheStepUsesThem) {

@@ -65,35 +65,42 @@ TEST_F(PaperDesign, RampsWithinTwoPercentOfSixtyAndTwentyAmperesPerMillisecondIn
   }
 }
 
-TEST_F(PaperDesign, StaysStableOverTheMonteCarloAndMissesFivePercentOnlyWhereOnsetsGoUndetected) {
+TEST_F(PaperDesign, StaysStableAndWithinFivePercentOverTheMonteCarlo) {
   ASSERT_TRUE(design().robustness.has_value());
   const RobustnessResult& r = *design().robustness;
   EXPECT_GE(r.samples.size(), 200u);
   EXPECT_TRUE(r.all_stable);
-  // With the detector's default threshold (30 A/ms, half the short
-  // circuit's ramp), a model with a low arc voltage lets the arc's PID cut
-  // E_W before the filtered gradient reaches it: the short circuit is run
-  // with the arc's PID and ramp. Every large error is such a model.
-  for (const RobustnessSample& s : r.samples) {
+  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+    const RobustnessPhaseSummary& s = r.phase(p);
+    EXPECT_EQ(s.unstable, 0u) << PhaseName(p);
+    EXPECT_EQ(s.meeting_settling, r.samples.size()) << PhaseName(p);
+    EXPECT_EQ(s.models_missing_detections, 0u) << PhaseName(p);
+    EXPECT_LE(std::abs(s.worst_didt_error), kMonteCarloDidtTolerance)
+        << PhaseName(p) << ": model " << s.worst_didt_model;
+  }
+}
+
+TEST(ControllerDesign, AGradientThresholdAtHalfTheRampMissesOnsetsOfLowArcVoltageModels) {
+  // Why the detector's default is a quarter of the short circuit's ramp:
+  // at half of it (30 A/ms) a model whose arc voltage is low lets the
+  // arc's PID cut E_W before the filtered gradient gets there, and the
+  // short circuit runs on the arc's gains and ramp, off by far more than
+  // 5 %.
+  ControlSpec spec = PaperSpec();
+  spec.switching.short_circuit_gradient_A_per_s = 0.5 * spec.short_circuit.ramp_A_per_s;
+  ControllerDesignOptions options;
+  options.simulate_closed_loop = false;  // the Monte Carlo's own runs suffice
+  const ControllerDesign d = DesignController(PaperModel(), spec, options);
+  ASSERT_TRUE(d.robustness.has_value());
+  EXPECT_GT(d.robustness->short_circuit.models_missing_detections, 0u);
+  EXPECT_GT(std::abs(d.robustness->arc.worst_didt_error), kMonteCarloDidtTolerance);
+  // Every model that went off by more than 5 % is one with a missed onset.
+  for (const RobustnessSample& s : d.robustness->samples) {
     const bool missed = s.short_circuit.missed_detections + s.arc.missed_detections > 0;
     if (missed) continue;
     for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
       EXPECT_LE(std::abs(s.phase(p).didt_error), kMonteCarloDidtTolerance);
     }
-  }
-}
-
-TEST(ControllerDesign, StaysWithinFivePercentOverTheMonteCarloWhenTheDetectorSeesEveryOnset) {
-  ControlSpec spec = PaperSpec();
-  spec.switching.short_circuit_gradient_A_per_s = 15000;  // a quarter of the ramp
-  ControllerDesignOptions options;
-  options.simulate_closed_loop = false;  // the Monte Carlo's own runs suffice
-  const ControllerDesign d = DesignController(PaperModel(), spec, options);
-  ASSERT_TRUE(d.robustness.has_value());
-  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
-    EXPECT_EQ(d.robustness->phase(p).models_missing_detections, 0u) << PhaseName(p);
-    EXPECT_LE(std::abs(d.robustness->phase(p).worst_didt_error), kMonteCarloDidtTolerance)
-        << PhaseName(p);
   }
 }
 

@@ -164,7 +164,7 @@ ControlSpec ReadControlSpec(const JsonNode& root) {
     spec.floor_current_A = floor->NonNegativeNumber();
   }
   SwitchingSpec& w = spec.switching;
-  w.short_circuit_gradient_A_per_s = 0.5 * spec.short_circuit.ramp_A_per_s;
+  w.short_circuit_gradient_A_per_s = 0.25 * spec.short_circuit.ramp_A_per_s;
   if (const auto switching = root.Find("switching")) {
     if (const auto threshold = FindSi(*switching, "u_arc_threshold_V")) {
       w.u_arc_threshold_V = threshold->PositiveNumber();

@@ -20,7 +20,14 @@
 // optional:
 //   "gradient_filter_time_s"          tau of the gradient filter, default 20e-6
 //   "short_circuit_gradient_A_per_s"  G_sc, "significantly positive",
-//                                     default half the short circuit's ramp
+//                                     default a quarter of the short
+//                                     circuit's ramp (15 A/ms for 60 A/ms):
+//                                     at half of it, a process whose arc
+//                                     voltage is 30 % below the model's
+//                                     lets the arc's PID cut E_W before
+//                                     the filtered gradient reaches the
+//                                     threshold, and the short circuit is
+//                                     run on the arc's gains
 //   "arc_gradient_A_per_s"            G_arc, "turns negative", default 0
 //
 // Keys not named here are ignored (a format is extended by adding keys).
@@ -43,7 +50,7 @@ struct PhaseSpec {
 struct SwitchingSpec {
   double u_arc_threshold_V = 14.4;
   double gradient_filter_time_s = 20e-6;
-  double short_circuit_gradient_A_per_s = 30000;
+  double short_circuit_gradient_A_per_s = 15000;
   double arc_gradient_A_per_s = 0;
 };
 
