@@ -59,6 +59,7 @@ PY
 : >"$work/page.md"
 [[ -x $root/bench/compare_reader.sh ]] && section "Weld-log reader beside numpy.loadtxt (50 MB log)" "$root/bench/compare_reader.sh" "$build"
 [[ -x $root/bench/compare_ident.sh ]] && section "Identification beside SciPy least_squares (2 s, 100 kHz log)" "$root/bench/compare_ident.sh" "$build"
+[[ -x $root/bench/ident_accuracy.sh ]] && section "Identification accuracy and interval calibration (20 seeds per circuit)" "$root/bench/ident_accuracy.sh" "$build"
 google_benchmark "Weld-log reader (Google Benchmark)" weld_log_bench
 google_benchmark "Process simulator and CSV writer" simulator_bench
 google_benchmark "Identification" identification_bench

@@ -39,6 +39,11 @@ if(TARGET gmaw-pipeline AND TARGET gmaw_firmware AND TARGET pipeline_test)
                    ${GMAW_PIPELINE_SAMPLE_DIR}/report-screenshot.png)
   set_tests_properties(report_in_browser PROPERTIES
     FIXTURES_REQUIRED pipeline_sample LABELS firmware TIMEOUT 300)
+  # `cmake --install` to a fresh prefix, then the installed main job.
+  add_test(NAME install_and_run
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_and_run.sh ${PROJECT_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/install-run)
+  set_tests_properties(install_and_run PROPERTIES LABELS firmware TIMEOUT 600 RUN_SERIAL ON)
   set_property(TARGET pipeline_test APPEND PROPERTY COMPILE_DEFINITIONS
     GMAW_PIPELINE_SAMPLE_DIR="${GMAW_PIPELINE_SAMPLE_DIR}")
   gtest_discover_tests(pipeline_test DISCOVERY_TIMEOUT 60 TEST_SUFFIX .sample

@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <numeric>
 #include <ostream>
 #include <sstream>
+#include <system_error>
 
 #include "gmaw/codegen/gain_table_codegen.h"
 #include "gmaw/design/closed_loop_simulation.h"
@@ -28,10 +30,27 @@ namespace gmaw {
 namespace fs = std::filesystem;
 using pipeline::PipelineRun;
 
+namespace {
+
+// <prefix>/share/gmaw of the running executable (<prefix>/bin/gmaw-...),
+// so that a tree installed with any --prefix finds its own data; empty when
+// the executable's path cannot be read.
+fs::path ShareDirBesideExecutable() {
+  std::error_code error;
+  const fs::path executable = fs::read_symlink("/proc/self/exe", error);
+  if (error) return {};
+  return executable.parent_path().parent_path() / "share" / "gmaw";
+}
+
+}  // namespace
+
 std::string DefaultDataDir() {
   if (const char* dir = std::getenv("GMAW_DATA_DIR"); dir != nullptr && *dir != '\0') return dir;
-  const fs::path installed = fs::path(GMAW_INSTALLED_DATA_DIR);
-  if (fs::exists(installed / "data" / "spec-paper.json")) return (installed / "data").string();
+  for (const fs::path& share : {ShareDirBesideExecutable(), fs::path(GMAW_INSTALLED_DATA_DIR)}) {
+    if (!share.empty() && fs::exists(share / "data" / "spec-paper.json")) {
+      return (share / "data").string();
+    }
+  }
   return (fs::path(GMAW_SOURCE_TREE_DIR) / "data").string();
 }
 

@@ -128,8 +128,13 @@ void MeasureInstructionsPerStep(const std::string& image, const std::string& log
   build->qemu_message = "measured on QEMU netduinoplus2 (Cortex-M4F), -icount shift=0";
 }
 
-FirmwareBuild BuildFirmware(const std::string& firmware_dir, const std::string& binary_dir,
+FirmwareBuild BuildFirmware(const std::string& firmware_dir_given,
+                            const std::string& binary_dir_given,
                             const std::string& artifacts_dir) {
+  // Absolute, as CMake resolves a relative toolchain file against the
+  // build folder, not the folder it was started in.
+  const std::string firmware_dir = fs::absolute(firmware_dir_given).lexically_normal().string();
+  const std::string binary_dir = fs::absolute(binary_dir_given).lexically_normal().string();
   FirmwareBuild build;
   build.binary_dir = binary_dir;
   const std::string toolchain = (fs::path(firmware_dir) / "cmake" / "arm-none-eabi.cmake").string();

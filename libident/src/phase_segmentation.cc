@@ -50,6 +50,11 @@ constexpr std::size_t kMinSlopeWindowSamples = 10;
 // in one step or two, far above the steps of the noise: the largest of
 // 10^5 Gaussian steps is under 5 of their standard deviations.
 constexpr double kReignitionStepNoiseMultiple = 8.0;
+// The noise of those steps is judged around the run's start: at most this
+// many samples before it (the bridge) and after it (the arc). 512 steps
+// give their standard deviation to about 7 %, and long phases cost no more
+// than short ones.
+constexpr std::size_t kStepNoiseWindowSamples = 256;
 // No arc burns below about 10 V (its cathode and anode falls; E_ac is
 // 11 V in the paper's model) while a bridge carries a few volts (R1 i):
 // a run whose median voltage is under half the threshold (7.2 V by
@@ -162,7 +167,9 @@ class Segmenter {
       for (std::size_t k = run.begin + 1; k < run.end; ++k) {
         if (Step_V(k) > Step_V(jump)) jump = k;
       }
-      const double noise_V = StepNoise_V(short_circuit.begin, run.end);
+      const double noise_V =
+          StepNoise_V(std::max(short_circuit.begin, run.begin - std::min(run.begin, kStepNoiseWindowSamples)),
+                      std::min(run.end, run.begin + kStepNoiseWindowSamples));
       const bool reignites =
           Step_V(jump) > std::max(options_.hysteresis_V, kReignitionStepNoiseMultiple * noise_V);
       if (!reignites) {

@@ -32,8 +32,9 @@
 namespace gmaw {
 
 // Where the shipped data (data/) and the firmware template are: the
-// installed share/gmaw when the tools are installed, else the source tree
-// this build came from; GMAW_DATA_DIR overrides.
+// share/gmaw beside the running executable's bin/ (an installed tree,
+// whatever its prefix), else the install prefix the build was configured
+// with, else the source tree this build came from; GMAW_DATA_DIR overrides.
 std::string DefaultDataDir();
 
 struct PipelineOptions {
