@@ -43,6 +43,19 @@ TEST(HtmlReport, EscapesTextSoMarkupInDataCannotBreakThePage) {
   EXPECT_NE(page.find("R1 &lt; R2 &amp; &quot;C&quot;"), std::string::npos);
 }
 
+TEST(HtmlReport, AlignsFiguresRightAndWordsLeftAndKeepsLineBreaks) {
+  HtmlReport report("table");
+  report.AddTable({"step", "time (ms)", "result"},
+                  {{"design", "702", "short circuit: 100 us\narc: 320 us"},
+                   {"fit", "[0.0098, 0.0102]", "-1.5 %"}});
+  const std::string page = report.Render();
+  EXPECT_NE(page.find("<td>702</td>"), std::string::npos);
+  EXPECT_NE(page.find("<td>[0.0098, 0.0102]</td>"), std::string::npos);
+  EXPECT_NE(page.find("<td>-1.5 %</td>"), std::string::npos);
+  EXPECT_NE(page.find("<td class=\"text\">short circuit: 100 us<br>arc: 320 us</td>"),
+            std::string::npos);
+}
+
 TEST(GnuplotFigure, RendersEveryPanelAsSvgWithItsLabels) {
   const std::string svg = RenderSvg(SineFigure());
   EXPECT_NE(svg.find("<svg"), std::string::npos);

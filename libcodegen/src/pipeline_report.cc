@@ -172,8 +172,9 @@ void AddFirmware(HtmlReport& report, const PipelineRun& run) {
       {"gain table sha256", Sha256Hex(run.gain_table)},
   };
   report.AddTable({"gmaw_fw.elf (STM32F407VET6)", "value"}, rows);
-  report.AddParagraph("Instructions, not cycles: counted on QEMU's emulated Cortex-M4F "
-                      "(netduinoplus2) under -icount shift=0. " + firmware.qemu_message + ".");
+  // qemu_message says where the count came from, or why there is none.
+  report.AddParagraph("Instructions, not cycles (QEMU counts instructions, not the "
+                      "Cortex-M4F's pipeline and flash wait states): " + firmware.qemu_message + ".");
 }
 
 }  // namespace

@@ -1,5 +1,8 @@
 #include "gmaw/ident/html_report.h"
 
+#include <string>
+#include <string_view>
+
 #include "gmaw/ident/file_io.h"
 
 namespace gmaw {
@@ -15,13 +18,37 @@ table { border-collapse: collapse; margin: 1em 0; font-size: 0.92em; }
 caption { caption-side: top; text-align: left; font-weight: 600; padding: .3em 0; }
 th, td { border: 1px solid #ccc; padding: .25em .6em; text-align: right; }
 th { background: #f0f4f8; }
-td:first-child, th:first-child { text-align: left; }
+td:first-child, th:first-child, td.text { text-align: left; }
 figure { margin: 1.2em 0; }
 figure img { max-width: 100%; border: 1px solid #e0e0e0; }
 figcaption { font-size: 0.9em; color: #555; }
 .warning { background: #fff4e5; border-left: 4px solid #ef6c00; padding: .5em .8em; margin: .6em 0; }
-pre { background: #f6f8fa; padding: .6em; overflow-x: auto; font-size: 0.85em; }
+pre { background: #f6f8fa; padding: .6em; overflow-x: auto; font-size: 0.85em; white-space: pre-wrap; }
 )";
+
+// Whether a table cell holds figures (numbers, intervals, percentages),
+// which line up on the right, rather than words, which read from the left.
+bool IsNumericCell(const std::string& cell) {
+  bool digit = false;
+  for (char c : cell) {
+    if (c >= '0' && c <= '9') {
+      digit = true;
+    } else if (std::string_view("+-.eE %[](),;x/").find(c) == std::string_view::npos) {
+      return false;
+    }
+  }
+  return digit;
+}
+
+// A cell's text with its line breaks kept.
+std::string CellHtml(const std::string& cell) {
+  std::string html;
+  std::size_t begin = 0;
+  for (std::size_t end; (end = cell.find('\n', begin)) != std::string::npos; begin = end + 1) {
+    html += HtmlEscape(cell.substr(begin, end - begin)) + "<br>";
+  }
+  return html + HtmlEscape(cell.substr(begin));
+}
 
 }  // namespace
 
@@ -91,7 +118,9 @@ void HtmlReport::AddTable(const std::vector<std::string>& header,
   body_ += "</tr>\n";
   for (const auto& row : rows) {
     body_ += "<tr>";
-    for (const auto& cell : row) body_ += "<td>" + HtmlEscape(cell) + "</td>";
+    for (const auto& cell : row) {
+      body_ += (IsNumericCell(cell) ? "<td>" : "<td class=\"text\">") + CellHtml(cell) + "</td>";
+    }
     body_ += "</tr>\n";
   }
   body_ += "</table>\n";
