@@ -59,7 +59,9 @@ gmaw::LogReadOptions IdentReading() {
 void BM_IdentifyFromCsv(benchmark::State& state) {
   const std::string& path = LogPath();
   for (auto _ : state) {
-    const std::vector<gmaw::WeldLog> logs = {gmaw::ReadWeldLog(path, IdentReading())};
+    // Moved in, as gmaw-ident does: a braced list would copy the columns.
+    std::vector<gmaw::WeldLog> logs;
+    logs.push_back(gmaw::ReadWeldLog(path, IdentReading()));
     const gmaw::ModelIdentification id = gmaw::IdentifyModel(logs, {}, {});
     if (!id.IsUsable()) state.SkipWithError(id.UnusableReason().c_str());
     benchmark::DoNotOptimize(id.model.arc.R_arc_ohm);
