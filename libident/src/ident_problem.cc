@@ -8,7 +8,8 @@ namespace gmaw::ident_internal {
 
 PhaseModel::PhaseModel(const IdentificationData& data,
                        const SourceParameters& known)
-    : data_(&data), parameter_count_(PhaseParameterCount(data.phase)) {
+    : data_(&data), parameter_count_(PhaseParameterCount(data.phase)),
+      grams_(data.segments.size()) {
   model_.known = known;
 }
 
@@ -34,6 +35,35 @@ void PhaseModel::SetParameters(const std::array<double, kMaxPhaseParameters>& th
 
 std::array<double, kMaxPhaseParameters> PhaseModel::theta() const {
   return PhaseParameters(model_, phase());
+}
+
+PhaseModel::GramKey PhaseModel::KeyOf(double i0_A, const ResidualWeights& weights,
+                                      double huber_delta, bool robust_rows) const {
+  // Without a robust loss the rows are the same either way.
+  return {log_theta_, i0_A, weights, huber_delta, robust_rows && huber_delta > 0};
+}
+
+const SegmentGram* PhaseModel::RememberedGram(std::size_t k, double i0_A,
+                                              const ResidualWeights& weights,
+                                              double huber_delta, bool robust_rows) const {
+  const GramMemo& remembered = grams_[k];
+  if (!remembered.valid || !(remembered.key == KeyOf(i0_A, weights, huber_delta, robust_rows))) {
+    return nullptr;
+  }
+  return &remembered.gram;
+}
+
+const SegmentGram& PhaseModel::Gram(std::size_t k, double i0_A, const ResidualWeights& weights,
+                                    double huber_delta, bool robust_rows) const {
+  if (const SegmentGram* gram = RememberedGram(k, i0_A, weights, huber_delta, robust_rows)) {
+    return *gram;
+  }
+  GramMemo& remembered = grams_[k];
+  AccumulateSegmentGram(*this, data_->segments[k], i0_A, weights, huber_delta, robust_rows,
+                        &remembered.gram);
+  remembered.key = KeyOf(i0_A, weights, huber_delta, robust_rows);
+  remembered.valid = true;
+  return remembered.gram;
 }
 
 std::size_t RowCount(const IdentificationSegment& segment,

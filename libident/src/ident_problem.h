@@ -20,6 +20,22 @@ namespace gmaw::ident_internal {
 struct ResidualWeights {
   double current = 1.0;  // 1 / sigma_I (or 1 for the paper's criterion)
   double voltage = 0.0;  // 1 / sigma_U, 0: voltage not in the criterion
+  bool operator==(const ResidualWeights&) const = default;
+};
+
+// The augmented Gram matrix of a segment's residual rows,
+//   G = [J_theta  j_i0  r]^T [J_theta  j_i0  r]     ((p+2) x (p+2)),
+// everything the Gauss-Newton step, the gradient, the cost and the
+// covariance need, accumulated sample by sample with no row stored. With
+// huber_delta > 0 each row is first mapped to Huber's least-squares form
+// (phase_identification.cc) when `robust_rows`; psi_sum2 and dpsi_sum are
+// Huber's sums over the raw residuals for the sandwich covariance.
+inline constexpr int kMaxGramSize = kMaxPhaseParameters + 2;
+struct SegmentGram {
+  Eigen::Matrix<double, kMaxGramSize, kMaxGramSize> G;
+  std::size_t rows = 0;
+  double psi_sum2 = 0;
+  double dpsi_sum = 0;
 };
 
 // The phase's model discretised for every step of its data at one theta.
@@ -38,13 +54,44 @@ class PhaseModel {
   const std::vector<DiscretePhaseSensitivity>& steps() const { return steps_; }
   std::array<double, kMaxPhaseParameters> theta() const;
 
+  // AccumulateSegmentGram of segment k (an index into data().segments) at
+  // the present theta, remembered per segment: Ceres evaluates the point
+  // of an accepted step up to three times (the projected line search with
+  // its gradient, the cost, then the Jacobian) and the covariance once
+  // more at the optimum, and every time after the first costs nothing.
+  const SegmentGram& Gram(std::size_t k, double i0_A, const ResidualWeights& weights,
+                          double huber_delta, bool robust_rows) const;
+  // The remembered one only: null if segment k's last Gram was at another
+  // point.
+  const SegmentGram* RememberedGram(std::size_t k, double i0_A,
+                                    const ResidualWeights& weights, double huber_delta,
+                                    bool robust_rows) const;
+
  private:
+  // What a remembered Gram was accumulated at.
+  struct GramKey {
+    std::array<double, kMaxPhaseParameters> log_theta{};
+    double i0_A = 0;
+    ResidualWeights weights;
+    double huber_delta = 0;
+    bool robust_rows = false;
+    bool operator==(const GramKey&) const = default;
+  };
+  GramKey KeyOf(double i0_A, const ResidualWeights& weights, double huber_delta,
+                bool robust_rows) const;
+  struct GramMemo {
+    bool valid = false;
+    GramKey key;
+    SegmentGram gram;
+  };
+
   const IdentificationData* data_;
   int parameter_count_;
   CircuitModel model_;
   std::array<double, kMaxPhaseParameters> log_theta_{};
   bool valid_ = false;
   std::vector<DiscretePhaseSensitivity> steps_;
+  mutable std::vector<GramMemo> grams_;
 };
 
 std::size_t RowCount(const IdentificationSegment& segment,
@@ -58,20 +105,6 @@ void EvaluateSegment(const PhaseModel& model,
                      const ResidualWeights& weights, double* residuals,
                      double* jac_theta, double* jac_i0);
 
-// The augmented Gram matrix of a segment's residual rows,
-//   G = [J_theta  j_i0  r]^T [J_theta  j_i0  r]     ((p+2) x (p+2)),
-// everything the Gauss-Newton step, the gradient, the cost and the
-// covariance need, accumulated sample by sample with no row stored. With
-// huber_delta > 0 each row is first mapped to Huber's least-squares form
-// (phase_identification.cc) when `robust_rows`; psi_sum2 and dpsi_sum are
-// Huber's sums over the raw residuals for the sandwich covariance.
-inline constexpr int kMaxGramSize = kMaxPhaseParameters + 2;
-struct SegmentGram {
-  Eigen::Matrix<double, kMaxGramSize, kMaxGramSize> G;
-  std::size_t rows = 0;
-  double psi_sum2 = 0;
-  double dpsi_sum = 0;
-};
 void AccumulateSegmentGram(const PhaseModel& model,
                            const IdentificationSegment& segment, double i0_A,
                            const ResidualWeights& weights, double huber_delta,

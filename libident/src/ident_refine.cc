@@ -82,8 +82,8 @@ GramFactor(const Eigen::Matrix<double, kMaxGramSize,
 // (num_threads = 1).
 class SegmentBlock final : public ceres::CostFunction {
  public:
-  SegmentBlock(PhaseModel* model, const IdentificationSegment* segment,
-              ResidualWeights weights, double huber_delta)
+  SegmentBlock(PhaseModel* model, std::size_t segment, ResidualWeights weights,
+               double huber_delta)
       : model_(model), segment_(segment), weights_(weights),
         huber_delta_(huber_delta) {
     set_num_residuals(model->parameter_count() + 2);
@@ -101,15 +101,20 @@ class SegmentBlock final : public ceres::CostFunction {
     model_->SetLogParameters(log_theta);
     const double i0 = parameters[1][0];
     if (jacobians == nullptr) {
-      const double cost = SegmentCost(*model_, *segment_, i0,
-                                                      weights_, huber_delta_);
+      // A remembered Gram's last diagonal entry is the same sum of the same
+      // squares in the same order as SegmentCost's.
+      const SegmentGram* remembered =
+          model_->RememberedGram(segment_, i0, weights_, huber_delta_, true);
+      const double cost =
+          remembered != nullptr
+              ? remembered->G(n - 1, n - 1)
+              : SegmentCost(*model_, model_->data().segments[segment_], i0, weights_,
+                            huber_delta_);
       for (int k = 0; k + 1 < n; ++k) residuals[k] = 0.0;
       residuals[n - 1] = std::sqrt(cost);
       return std::isfinite(cost);
     }
-    SegmentGram gram;
-    AccumulateSegmentGram(*model_, *segment_, i0, weights_,
-                                          huber_delta_, true, &gram);
+    const SegmentGram& gram = model_->Gram(segment_, i0, weights_, huber_delta_, true);
     if (!gram.G.topLeftCorner(n, n).allFinite()) return false;
     const auto R = GramFactor(gram.G, n);
     for (int k = 0; k < n; ++k) residuals[k] = R(k, p + 1);
@@ -128,7 +133,7 @@ class SegmentBlock final : public ceres::CostFunction {
 
  private:
   PhaseModel* model_;
-  const IdentificationSegment* segment_;
+  std::size_t segment_;  // index into the model's data
   ResidualWeights weights_;
   double huber_delta_;
 };
@@ -191,11 +196,9 @@ std::vector<std::pair<double, double>> Box(Phase phase, int p) {
 // optimum (so their own gradient is zero).
 double Gradient(const PhaseModel& model, const FitPoint& point, int j, double y_j) {
   double gradient = 0;
-  SegmentGram gram;
-  const auto& segments = model.data().segments;
-  for (std::size_t k = 0; k < segments.size(); ++k) {
-    AccumulateSegmentGram(model, segments[k], point.initial_currents_A[k], point.weights,
-                          point.huber_delta, true, &gram);
+  for (std::size_t k = 0; k < model.data().segments.size(); ++k) {
+    const SegmentGram& gram = model.Gram(k, point.initial_currents_A[k], point.weights,
+                                         point.huber_delta, true);
     gradient += gram.G(j, model.parameter_count() + 1);
   }
   return MovedAsConductance(model.phase(), j) ? -gradient / y_j : gradient;
@@ -211,7 +214,7 @@ ceres::Solver::Summary Solve(PhaseModel& model, FitPoint& point,
   ceres::Problem problem;
   for (std::size_t k = 0; k < segments.size(); ++k) {
     problem.AddResidualBlock(
-        new SegmentBlock(&model, &segments[k], point.weights, point.huber_delta),
+        new SegmentBlock(&model, k, point.weights, point.huber_delta),
         nullptr, y.data(), &point.initial_currents_A[k]);
     if (!point.initial_currents_free) {
       problem.SetParameterBlockConstant(&point.initial_currents_A[k]);

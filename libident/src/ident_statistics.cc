@@ -41,10 +41,10 @@ void Covariance(const PhaseModel& model, const FitPoint& point,
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(p, p);
   double sum_r2 = 0, sum_psi2 = 0, sum_dpsi = 0;
   std::size_t rows_total = 0;
-  SegmentGram gram;
   for (std::size_t k = 0; k < segments.size(); ++k) {
-    AccumulateSegmentGram(model, segments[k], point.initial_currents_A[k],
-                          point.weights, point.huber_delta, false, &gram);
+    // Usually remembered from the fit's last Jacobian, at the optimum.
+    const SegmentGram& gram = model.Gram(k, point.initial_currents_A[k], point.weights,
+                                         point.huber_delta, false);
     // The initial current eliminated: S_k = G_tt - G_tz G_zt / G_zz.
     S += gram.G.topLeftCorner(p, p);
     const double zz = gram.G(p, p);
