@@ -1,5 +1,6 @@
 #include "ident_problem.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "ident_segment_recursion.h"
@@ -113,7 +114,9 @@ void Evaluate(const PhaseModel& model, const IdentificationSegment& segment,
       ++row;
     }
   };
-  RunSegmentRecursion<kWithDerivatives>(model.model(), model.phase(),
+  constexpr Derivatives kDerivatives =
+      kWithDerivatives ? Derivatives::kAll : Derivatives::kNone;
+  RunSegmentRecursion<kDerivatives>(model.model(), model.phase(),
                                         model.steps().data(), segment, i0_A,
                                         sink);
 }
@@ -171,7 +174,7 @@ void AccumulateGram(const PhaseModel& model, const IdentificationSegment& segmen
           s.voltage_d_i0);
     }
   };
-  RunSegmentRecursion<true>(model.model(), model.phase(), model.steps().data(),
+  RunSegmentRecursion<Derivatives::kAll>(model.model(), model.phase(), model.steps().data(),
                             segment, i0_A, sink);
   gram->G.setZero();
   gram->G.template topLeftCorner<n, n>() =
@@ -214,26 +217,47 @@ double SegmentCost(const PhaseModel& model, const IdentificationSegment& segment
       add(weights.voltage * (s.voltage_V - segment.u_arc_V[k]));
     }
   };
-  RunSegmentRecursion<false>(model.model(), model.phase(), model.steps().data(),
+  RunSegmentRecursion<Derivatives::kNone>(model.model(), model.phase(), model.steps().data(),
                              segment, i0_A, sink);
   return sum;
+}
+
+InitialCurrentFit FitInitialCurrent(const PhaseModel& model,
+                                    const IdentificationSegment& segment,
+                                    const ResidualWeights& weights) {
+  // r(i0) = r(a) + (i0 - a) g exactly, g = dr/di0, from one simulation at
+  // a = the first logged current: near the optimum, so that the sum of
+  // squares below loses no digits to cancellation.
+  const double a = segment.i_w_A.front();
+  double rr = 0, gr = 0, gg = 0;
+  const auto add = [&](double weight, double residual, double d_i0) {
+    const double r = weight * residual;
+    const double g = weight * d_i0;
+    rr += r * r;
+    gr += g * r;
+    gg += g * g;
+  };
+  const bool use_current = weights.current > 0;
+  const bool use_voltage = weights.voltage > 0;
+  const auto sink = [&](std::size_t k, const SamplePrediction& s) {
+    const std::uint8_t use = segment.use[k];
+    if (use_current && (use & kUseCurrent)) {
+      add(weights.current, s.current_A - segment.i_w_A[k], s.current_d_i0);
+    }
+    if (use_voltage && (use & kUseVoltage)) {
+      add(weights.voltage, s.voltage_V - segment.u_arc_V[k], s.voltage_d_i0);
+    }
+  };
+  RunSegmentRecursion<Derivatives::kInitialCurrent>(model.model(), model.phase(),
+                                                    model.steps().data(), segment, a, sink);
+  if (!(gg > 0)) return {a, rr};
+  return {a - gr / gg, std::max(0.0, rr - gr * gr / gg)};
 }
 
 double OptimalInitialCurrent(const PhaseModel& model,
                              const IdentificationSegment& segment,
                              const ResidualWeights& weights) {
-  // r(i0) = r(0) + g i0 exactly; g is the difference of two simulations.
-  const std::size_t rows = RowCount(segment, weights);
-  std::vector<double> r0(rows), r1(rows);
-  EvaluateSegment(model, segment, 0.0, weights, r0.data(), nullptr, nullptr);
-  EvaluateSegment(model, segment, 1.0, weights, r1.data(), nullptr, nullptr);
-  double gg = 0, gr = 0;
-  for (std::size_t k = 0; k < rows; ++k) {
-    const double g = r1[k] - r0[k];
-    gg += g * g;
-    gr += g * r0[k];
-  }
-  return gg > 0 ? -gr / gg : segment.i_w_A.front();
+  return FitInitialCurrent(model, segment, weights).i0_A;
 }
 
 double ProjectedSumOfSquares(const PhaseModel& model,
@@ -241,14 +265,10 @@ double ProjectedSumOfSquares(const PhaseModel& model,
                              const std::vector<std::size_t>& segments) {
   const auto& all = model.data().segments;
   double sum = 0;
-  std::vector<double> r;
   const std::size_t count = segments.empty() ? all.size() : segments.size();
   for (std::size_t k = 0; k < count; ++k) {
-    const IdentificationSegment& segment = all[segments.empty() ? k : segments[k]];
-    const double i0 = OptimalInitialCurrent(model, segment, weights);
-    r.resize(RowCount(segment, weights));
-    EvaluateSegment(model, segment, i0, weights, r.data(), nullptr, nullptr);
-    for (const double value : r) sum += value * value;
+    sum += FitInitialCurrent(model, all[segments.empty() ? k : segments[k]], weights)
+               .sum_squares;
   }
   return sum;
 }

@@ -139,7 +139,14 @@ inline void HuberRow(double r, double delta, double* transformed, double* scale)
 }
 
 // The initial current minimising the segment's sum of squared residuals
-// at the model's theta (the prediction is affine in it).
+// at the model's theta (the prediction is affine in it), and that sum.
+struct InitialCurrentFit {
+  double i0_A = 0;
+  double sum_squares = 0;
+};
+InitialCurrentFit FitInitialCurrent(const PhaseModel& model,
+                                    const IdentificationSegment& segment,
+                                    const ResidualWeights& weights);
 double OptimalInitialCurrent(const PhaseModel& model,
                              const IdentificationSegment& segment,
                              const ResidualWeights& weights);

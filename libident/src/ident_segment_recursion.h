@@ -16,8 +16,12 @@
 
 namespace gmaw::ident_internal {
 
+// Which derivatives a recursion carries along with the prediction: the
+// initial current's alone are a fraction of the cost of all.
+enum class Derivatives { kNone, kInitialCurrent, kAll };
+
 // One sample's prediction; the derivative members are set only when the
-// recursion runs with derivatives.
+// recursion carries them.
 struct SamplePrediction {
   double current_A = 0;
   double voltage_V = 0;
@@ -28,7 +32,7 @@ struct SamplePrediction {
 };
 
 // Short circuit: x = [i, v_c], u_hat = R_1 i + v_c, theta = (R_1, R_2, C).
-template <bool kWithDerivatives, typename Sink>
+template <Derivatives kDerivatives, typename Sink>
 void RunShortCircuitRecursion(const CircuitModel& model,
                               const DiscretePhaseSensitivity* steps,
                               const IdentificationSegment& segment, double i0_A,
@@ -40,13 +44,13 @@ void RunShortCircuitRecursion(const CircuitModel& model,
                           Eigen::Vector2d::Zero()};
   Eigen::Vector2d z(1.0, 0.0);
   const auto advance = [&](const DiscretePhaseSensitivity& step, double e_w) {
-    if constexpr (kWithDerivatives) {
+    if constexpr (kDerivatives == Derivatives::kAll) {
       for (int j = 0; j < p; ++j) {
         S[j] = step.dPhi[j] * x + step.plant.Phi * S[j] +
                step.dGamma[j].col(0) * e_w + step.dGamma[j].col(1);
       }
-      z = step.plant.Phi * z;
     }
+    if constexpr (kDerivatives != Derivatives::kNone) z = step.plant.Phi * z;
     x = step.plant.Phi * x + step.plant.Gamma.col(0) * e_w + step.plant.Gamma.col(1);
   };
   advance(steps[segment.pre_step_index], segment.pre_e_w_V);
@@ -55,12 +59,14 @@ void RunShortCircuitRecursion(const CircuitModel& model,
   for (std::size_t n = 0; n < n_samples; ++n) {
     out.current_A = x(0);
     out.voltage_V = R1 * x(0) + x(1);
-    if constexpr (kWithDerivatives) {
+    if constexpr (kDerivatives == Derivatives::kAll) {
       for (int j = 0; j < p; ++j) {
         out.current_d_theta[j] = S[j](0);
         out.voltage_d_theta[j] = R1 * S[j](0) + S[j](1);
       }
       out.voltage_d_theta[0] += R1 * x(0);  // u_hat's own R_1
+    }
+    if constexpr (kDerivatives != Derivatives::kNone) {
       out.current_d_i0 = z(0);
       out.voltage_d_i0 = R1 * z(0) + z(1);
     }
@@ -70,7 +76,7 @@ void RunShortCircuitRecursion(const CircuitModel& model,
 }
 
 // Arc: x = i, u_hat = E_ac + R_arc i, theta = (R_arc, E_ac).
-template <bool kWithDerivatives, typename Sink>
+template <Derivatives kDerivatives, typename Sink>
 void RunArcRecursion(const CircuitModel& model,
                      const DiscretePhaseSensitivity* steps,
                      const IdentificationSegment& segment, double i0_A,
@@ -80,13 +86,13 @@ void RunArcRecursion(const CircuitModel& model,
   double x = i0_A, S0 = 0, S1 = 0, z = 1;
   const auto advance = [&](const DiscretePhaseSensitivity& step, double e_w) {
     const double a = step.plant.Phi(0, 0);
-    if constexpr (kWithDerivatives) {
+    if constexpr (kDerivatives == Derivatives::kAll) {
       S0 = step.dPhi[0](0, 0) * x + a * S0 + step.dGamma[0](0, 0) * e_w +
            step.dGamma[0](0, 1);
       S1 = step.dPhi[1](0, 0) * x + a * S1 + step.dGamma[1](0, 0) * e_w +
            step.dGamma[1](0, 1);
-      z = a * z;
     }
+    if constexpr (kDerivatives != Derivatives::kNone) z = a * z;
     x = a * x + step.plant.Gamma(0, 0) * e_w + step.plant.Gamma(0, 1);
   };
   advance(steps[segment.pre_step_index], segment.pre_e_w_V);
@@ -95,11 +101,13 @@ void RunArcRecursion(const CircuitModel& model,
   for (std::size_t n = 0; n < n_samples; ++n) {
     out.current_A = x;
     out.voltage_V = E_ac + R_arc * x;
-    if constexpr (kWithDerivatives) {
+    if constexpr (kDerivatives == Derivatives::kAll) {
       out.current_d_theta[0] = S0;
       out.current_d_theta[1] = S1;
       out.voltage_d_theta[0] = R_arc * (x + S0);  // u_hat's own R_arc
       out.voltage_d_theta[1] = E_ac + R_arc * S1;  // u_hat's own E_ac
+    }
+    if constexpr (kDerivatives != Derivatives::kNone) {
       out.current_d_i0 = z;
       out.voltage_d_i0 = R_arc * z;
     }
@@ -109,15 +117,15 @@ void RunArcRecursion(const CircuitModel& model,
 }
 
 // Calls sink(n, const SamplePrediction&) for n = 0..size()-1.
-template <bool kWithDerivatives, typename Sink>
+template <Derivatives kDerivatives, typename Sink>
 void RunSegmentRecursion(const CircuitModel& model, Phase phase,
                          const DiscretePhaseSensitivity* steps,
                          const IdentificationSegment& segment, double i0_A,
                          Sink&& sink) {
   if (phase == Phase::kShortCircuit) {
-    RunShortCircuitRecursion<kWithDerivatives>(model, steps, segment, i0_A, sink);
+    RunShortCircuitRecursion<kDerivatives>(model, steps, segment, i0_A, sink);
   } else {
-    RunArcRecursion<kWithDerivatives>(model, steps, segment, i0_A, sink);
+    RunArcRecursion<kDerivatives>(model, steps, segment, i0_A, sink);
   }
 }
 

@@ -245,10 +245,10 @@ void PredictSegment(const CircuitModel& model, Phase phase,
     prediction->voltage_d_theta.resize(n * p);
     prediction->current_d_i0.resize(n);
     prediction->voltage_d_i0.resize(n);
-    ident_internal::RunSegmentRecursion<true>(model, phase, steps.data(),
+    ident_internal::RunSegmentRecursion<ident_internal::Derivatives::kAll>(model, phase, steps.data(),
                                               segment, i0_A, store);
   } else {
-    ident_internal::RunSegmentRecursion<false>(model, phase, steps.data(),
+    ident_internal::RunSegmentRecursion<ident_internal::Derivatives::kNone>(model, phase, steps.data(),
                                                segment, i0_A, store);
   }
 }
