@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include "ident_segment_recursion.h"
 #include "ident_start.h"
 
 namespace gmaw::ident_internal {
@@ -142,13 +143,10 @@ void ComputeFit(const PhaseModel& model, const FitPoint& point,
   result->residuals.input_constant =
       ew_spread <= kConstantInput * std::max(1.0, std::abs(ew_mean));
 
-  SegmentPrediction prediction;
   std::vector<double> e, z, u;
   double sum_uu = 0;
   for (std::size_t k = 0; k < data.segments.size(); ++k) {
     const IdentificationSegment& segment = data.segments[k];
-    PredictSegment(model.model(), model.phase(), model.steps(), segment,
-                   point.initial_currents_A[k], point.initial_currents_free, &prediction);
     for (std::size_t n = 0; n + 1 < segment.size(); ++n) duration_s += data.steps_s[segment.StepIndex(n)];
     duration_s += data.steps_s[segment.pre_step_index];
     const std::size_t size = segment.size();
@@ -156,11 +154,11 @@ void ComputeFit(const PhaseModel& model, const FitPoint& point,
     // sums below are plain dot products (Eigen's, vectorised).
     e.assign(size, 0.0);
     z.assign(size, 0.0);
-    for (std::size_t n = 0; n < size; ++n) {
+    const auto sink = [&](std::size_t n, const SamplePrediction& s) {
       if (segment.use[n] & kUseCurrent) {
         const double i = segment.i_w_A[n];
-        e[n] = prediction.current_A[n] - i;
-        if (point.initial_currents_free) z[n] = prediction.current_d_i0[n];
+        e[n] = s.current_A - i;
+        if (point.initial_currents_free) z[n] = s.current_d_i0;
         sse_i += e[n] * e[n];
         sum_i += i;
         sum_ii += i * i;
@@ -169,11 +167,16 @@ void ComputeFit(const PhaseModel& model, const FitPoint& point,
         ++n_i;
       }
       if (segment.use[n] & kUseVoltage) {
-        const double eu = prediction.voltage_V[n] - segment.u_arc_V[n];
+        const double eu = s.voltage_V - segment.u_arc_V[n];
         sse_u += eu * eu;
         ++n_u;
       }
-    }
+    };
+    // The initial current's derivative only, for z: the parameters' are
+    // not needed here.
+    RunSegmentRecursion<Derivatives::kInitialCurrent>(model.model(), model.phase(),
+                                                      model.steps().data(), segment,
+                                                      point.initial_currents_A[k], sink);
     const Eigen::Map<const Eigen::VectorXd> ev(e.data(), static_cast<Eigen::Index>(size));
     const Eigen::Map<const Eigen::VectorXd> zv(z.data(), static_cast<Eigen::Index>(size));
     // The initial current fitted to the segment takes its direction z out
