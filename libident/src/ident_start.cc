@@ -278,18 +278,31 @@ std::vector<std::array<double, kMaxPhaseParameters>> EquationErrorCandidates(
   return ShortCircuitCandidates(data, known);
 }
 
-std::array<double, kMaxPhaseParameters> ChooseStart(
-    PhaseModel& model,
-    const std::vector<std::array<double, kMaxPhaseParameters>>& candidates,
-    const ResidualWeights& weights) {
-  std::array<double, kMaxPhaseParameters> best = candidates.front();
+StartPoint ChooseStart(PhaseModel& model,
+                       const std::vector<std::array<double, kMaxPhaseParameters>>& candidates,
+                       const ResidualWeights& weights) {
+  const auto& segments = model.data().segments;
+  StartPoint best{candidates.front(), {}};
   double best_cost = std::numeric_limits<double>::infinity();
+  std::vector<double> initial_currents_A(segments.size());
   for (const auto& candidate : candidates) {
     model.SetParameters(candidate);
-    const double cost = ProjectedSumOfSquares(model, weights);
+    double cost = 0;
+    for (std::size_t k = 0; k < segments.size(); ++k) {
+      const InitialCurrentFit fit = FitInitialCurrent(model, segments[k], weights);
+      initial_currents_A[k] = fit.i0_A;
+      cost += fit.sum_squares;
+    }
     if (cost < best_cost) {
       best_cost = cost;
-      best = candidate;
+      best.theta = candidate;
+      best.initial_currents_A = initial_currents_A;
+    }
+  }
+  if (best.initial_currents_A.empty()) {  // no candidate's cost was finite
+    model.SetParameters(best.theta);
+    for (const IdentificationSegment& segment : segments) {
+      best.initial_currents_A.push_back(FitInitialCurrent(model, segment, weights).i0_A);
     }
   }
   return best;

@@ -30,11 +30,15 @@ std::vector<std::array<double, kMaxPhaseParameters>> EquationErrorCandidates(
     const IdentificationData& data, const SourceParameters& known);
 
 // The candidate with the lowest output-error cost, each segment's initial
-// current optimal.
-std::array<double, kMaxPhaseParameters> ChooseStart(
-    PhaseModel& model,
-    const std::vector<std::array<double, kMaxPhaseParameters>>& candidates,
-    const ResidualWeights& weights);
+// current optimal, and those initial currents (by segment), which the fit
+// then starts from.
+struct StartPoint {
+  std::array<double, kMaxPhaseParameters> theta{};
+  std::vector<double> initial_currents_A;
+};
+StartPoint ChooseStart(PhaseModel& model,
+                       const std::vector<std::array<double, kMaxPhaseParameters>>& candidates,
+                       const ResidualWeights& weights);
 
 // CRS2 (NLopt GN_CRS2_LM, fixed seed) on ln(theta) within GlobalBounds,
 // from `start`, over at most 24 evenly spread segments; returns the best

@@ -135,8 +135,9 @@ PhaseIdentification IdentifyPhase(const IdentificationData& data,
 
   PhaseModel model(data, known);
   const ResidualWeights current_only{1.0, 0.0};
-  std::array<double, kMaxPhaseParameters> start = ident_internal::ChooseStart(
+  ident_internal::StartPoint chosen = ident_internal::ChooseStart(
       model, ident_internal::EquationErrorCandidates(data, known), current_only);
+  std::array<double, kMaxPhaseParameters> start = chosen.theta;
   summary.equation_error_start = start;
   if (options.global_search) {
     summary.global_search = true;
@@ -149,11 +150,13 @@ PhaseIdentification IdentifyPhase(const IdentificationData& data,
   FitPoint point;
   point.weights = current_only;
   point.initial_currents_free = options.initial_current == InitialCurrent::kEstimated;
-  for (const IdentificationSegment& segment : data.segments) {
+  const bool moved = start != chosen.theta;  // by the global search
+  for (std::size_t k = 0; k < data.segments.size(); ++k) {
+    const IdentificationSegment& segment = data.segments[k];
     point.initial_currents_A.push_back(
-        point.initial_currents_free
-            ? ident_internal::OptimalInitialCurrent(model, segment, current_only)
-            : segment.i_w_A.front());
+        !point.initial_currents_free ? segment.i_w_A.front()
+        : moved ? ident_internal::OptimalInitialCurrent(model, segment, current_only)
+                : chosen.initial_currents_A[k]);
   }
 
   RecordRun(ident_internal::Refine(model, point, options), true, &summary);
