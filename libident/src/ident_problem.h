@@ -13,6 +13,10 @@
 
 #include <Eigen/Core>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "gmaw/ident/identification_segment.h"
 
 namespace gmaw::ident_internal {
@@ -112,12 +116,29 @@ void AccumulateSegmentGram(const PhaseModel& model,
 
 // M += v v^T on the upper triangle, unrolled for a fixed size (Eigen's
 // rankUpdate is a general kernel, several times slower at these sizes).
+// The callers fill v an entry at a time, just before: a vector load of two
+// entries cannot take them from the stores still in flight and waits for
+// both to reach the cache, every sample; so the entries are read one by
+// one and paired in registers. The same products and sums either way.
 template <int n>
 inline void AddOuterUpper(Eigen::Matrix<double, n, n>& M,
                           const Eigen::Matrix<double, n, 1>& v) {
+#if defined(__SSE2__)
+  for (int b = 0; b < n; ++b) {
+    const __m128d vb = _mm_set1_pd(v(b));
+    int a = 0;
+    for (; a + 1 <= b; a += 2) {
+      const __m128d va = _mm_unpacklo_pd(_mm_load_sd(&v(a)), _mm_load_sd(&v(a + 1)));
+      double* m = &M(a, b);
+      _mm_storeu_pd(m, _mm_add_pd(_mm_loadu_pd(m), _mm_mul_pd(va, vb)));
+    }
+    if (a == b) M(b, b) += v(b) * v(b);
+  }
+#else
   for (int a = 0; a < n; ++a) {
     for (int b = a; b < n; ++b) M(a, b) += v(a) * v(b);
   }
+#endif
 }
 
 // sum rho(r) over a segment's rows (rho(r) = r^2 without a robust loss).
