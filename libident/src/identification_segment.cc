@@ -29,11 +29,18 @@ class StepTable {
   explicit StepTable(double quantum_s) : quantum_s_(quantum_s) {}
 
   std::uint16_t Index(double step_s) {
+    // Evenly sampled logs repeat one step: a step well inside the last
+    // one's rounding interval has its key, without the division and the
+    // rounding (the margin is far above their rounding errors).
+    if (last_low_s_ < step_s && step_s < last_high_s_) return last_index_;
     const long long key = std::llround(step_s / quantum_s_);
-    // Evenly sampled logs repeat one step: skip the map for it.
-    if (!steps_.empty() && key == last_key_) return last_index_;
-    last_key_ = key;
-    last_index_ = Lookup(key);
+    if (steps_.empty() || key != last_key_) {
+      last_key_ = key;
+      last_index_ = Lookup(key);
+    }
+    constexpr double kMargin = 1e-6;  // of a quantum
+    last_low_s_ = (static_cast<double>(key) - 0.5 + kMargin) * quantum_s_;
+    last_high_s_ = (static_cast<double>(key) + 0.5 - kMargin) * quantum_s_;
     return last_index_;
   }
   std::vector<double> steps() && { return std::move(steps_); }
@@ -56,6 +63,9 @@ class StepTable {
   double quantum_s_;
   long long last_key_ = 0;
   std::uint16_t last_index_ = 0;
+  // The steps, in seconds, that certainly round to last_key_; none at first.
+  double last_low_s_ = 0;
+  double last_high_s_ = 0;
   std::vector<double> steps_;
   std::map<long long, std::uint16_t> index_;
 };
