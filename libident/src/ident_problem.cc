@@ -47,11 +47,11 @@ PhaseModel::GramKey PhaseModel::KeyOf(double i0_A, const ResidualWeights& weight
 const SegmentGram* PhaseModel::RememberedGram(std::size_t k, double i0_A,
                                               const ResidualWeights& weights,
                                               double huber_delta, bool robust_rows) const {
-  const GramMemo& remembered = grams_[k];
-  if (!remembered.valid || !(remembered.key == KeyOf(i0_A, weights, huber_delta, robust_rows))) {
-    return nullptr;
+  const GramKey key = KeyOf(i0_A, weights, huber_delta, robust_rows);
+  for (const GramMemo& remembered : grams_[k].memos) {
+    if (remembered.valid && remembered.key == key) return &remembered.gram;
   }
-  return &remembered.gram;
+  return nullptr;
 }
 
 const SegmentGram& PhaseModel::Gram(std::size_t k, double i0_A, const ResidualWeights& weights,
@@ -59,7 +59,9 @@ const SegmentGram& PhaseModel::Gram(std::size_t k, double i0_A, const ResidualWe
   if (const SegmentGram* gram = RememberedGram(k, i0_A, weights, huber_delta, robust_rows)) {
     return *gram;
   }
-  GramMemo& remembered = grams_[k];
+  SegmentMemos& memos = grams_[k];
+  GramMemo& remembered = memos.memos[memos.oldest];
+  memos.oldest = 1 - memos.oldest;
   AccumulateSegmentGram(*this, data_->segments[k], i0_A, weights, huber_delta, robust_rows,
                         &remembered.gram);
   remembered.key = KeyOf(i0_A, weights, huber_delta, robust_rows);

@@ -59,10 +59,11 @@ class PhaseModel {
   std::array<double, kMaxPhaseParameters> theta() const;
 
   // AccumulateSegmentGram of segment k (an index into data().segments) at
-  // the present theta, remembered per segment: Ceres evaluates the point
-  // of an accepted step up to three times (the projected line search with
-  // its gradient, the cost, then the Jacobian) and the covariance once
-  // more at the optimum, and every time after the first costs nothing.
+  // the present theta, the last two remembered per segment: Ceres
+  // evaluates the point of an accepted step up to three times (the
+  // projected line search with its gradient, the cost, then the Jacobian)
+  // and the covariance once more at the optimum, which is the point before
+  // the last candidate, and every time after the first costs nothing.
   const SegmentGram& Gram(std::size_t k, double i0_A, const ResidualWeights& weights,
                           double huber_delta, bool robust_rows) const;
   // The remembered one only: null if segment k's last Gram was at another
@@ -88,6 +89,10 @@ class PhaseModel {
     GramKey key;
     SegmentGram gram;
   };
+  struct SegmentMemos {
+    std::array<GramMemo, 2> memos;
+    int oldest = 0;  // the one the next Gram replaces
+  };
 
   const IdentificationData* data_;
   int parameter_count_;
@@ -95,7 +100,7 @@ class PhaseModel {
   std::array<double, kMaxPhaseParameters> log_theta_{};
   bool valid_ = false;
   std::vector<DiscretePhaseSensitivity> steps_;
-  mutable std::vector<GramMemo> grams_;
+  mutable std::vector<SegmentMemos> grams_;
 };
 
 std::size_t RowCount(const IdentificationSegment& segment,
