@@ -64,6 +64,42 @@ constexpr double kContactVoltageFraction = 0.5;
 // constant signal, not a slope.
 constexpr double kNegligibleRelativeRise = 1e-9;
 
+// The median of x (the value std::nth_element puts at x.size() / 2), by
+// quickselect with branch-free passes: whether a noisy voltage or step
+// lies below a pivot is a coin toss, and nth_element's branches on it were
+// mispredicted so often that the medians cost more than the rest of the
+// segmentation. Each pass counts the values below and at the pivot (the
+// median of three), then keeps the side that holds the rank. Reorders x.
+double Median(std::vector<double>& x) {
+  constexpr int kMaxPasses = 64;  // then std::nth_element (adversarial data)
+  double* v = x.data();
+  std::size_t size = x.size();
+  std::size_t rank = size / 2;
+  for (int pass = 0; pass < kMaxPasses && size > 0; ++pass) {
+    const double a = v[0], b = v[size / 2], c = v[size - 1];
+    const double pivot = std::max(std::min(a, b), std::min(std::max(a, b), c));
+    std::size_t below = 0, at = 0, above = 0;
+    for (std::size_t k = 0; k < size; ++k) {
+      below += v[k] < pivot ? 1 : 0;
+      at += v[k] == pivot ? 1 : 0;
+      above += v[k] > pivot ? 1 : 0;
+    }
+    if (below + at + above != size) break;  // a NaN: no order to select by
+    if (rank >= below && rank < below + at) return pivot;
+    const bool keep_below = rank < below;
+    if (!keep_below) rank -= below + at;
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < size; ++k) {
+      const double value = v[k];
+      v[kept] = value;
+      kept += (keep_below ? value < pivot : value > pivot) ? 1 : 0;
+    }
+    size = kept;
+  }
+  std::nth_element(v, v + rank, v + size);
+  return v[rank];
+}
+
 struct Run {
   Phase phase;
   std::size_t begin;
@@ -116,9 +152,7 @@ class Segmenter {
   bool IsContact(const Run& run) const {
     std::vector<double> u(u_.begin() + static_cast<std::ptrdiff_t>(run.begin),
                           u_.begin() + static_cast<std::ptrdiff_t>(run.end));
-    const auto middle = u.begin() + static_cast<std::ptrdiff_t>(u.size() / 2);
-    std::nth_element(u.begin(), middle, u.end());
-    return *middle < kContactVoltageFraction * options_.threshold_V ||
+    return Median(u) < kContactVoltageFraction * options_.threshold_V ||
            SlopeT(run.begin, run.end) > kSignificantSlope_t;
   }
 
@@ -142,15 +176,10 @@ class Segmenter {
     std::vector<double> steps;
     for (std::size_t k = std::max<std::size_t>(begin, 1); k < end; ++k) steps.push_back(Step_V(k));
     if (steps.empty()) return 0;
-    const auto median = [](std::vector<double>& x) {
-      const auto middle = x.begin() + static_cast<std::ptrdiff_t>(x.size() / 2);
-      std::nth_element(x.begin(), middle, x.end());
-      return *middle;
-    };
-    const double center = median(steps);
+    const double center = Median(steps);
     for (double& step : steps) step = std::abs(step - center);
     constexpr double kGaussianMadToSd = 1.4826;
-    return kGaussianMadToSd * median(steps);
+    return kGaussianMadToSd * Median(steps);
   }
 
   void ResolveCreep() {
