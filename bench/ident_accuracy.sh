@@ -7,8 +7,9 @@
 # whose parameters are known, gmaw-ident fits it from the CSV, and the
 # estimates are compared with the truth. Two circuits:
 #   - the paper's (data/model-paper.json) at 100 kHz;
-#   - one that is not the paper's (a faster bridge capacitor, another arc)
-#     at 20 kHz, E_W = 23 V.
+#   - one that is not the paper's (a faster bridge capacitor, another arc),
+#     E_W = 23 V, at 100 kHz and at 20 kHz (a fifth of the samples per
+#     short circuit).
 # Per parameter: the largest relative error over the seeds, how many of the
 # 95 % intervals hold the truth, and in how many logs the parameter was well
 # determined (relative standard error at most 25 %, as the identifiability
@@ -79,4 +80,5 @@ PY
 }
 
 run_case paper "$root/data/model-paper.json" 100000 21.1
-run_case other "$work/other-circuit.json" 20000 23
+run_case other-100kHz "$work/other-circuit.json" 100000 23
+run_case other-20kHz "$work/other-circuit.json" 20000 23
