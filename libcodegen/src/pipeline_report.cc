@@ -1,7 +1,6 @@
 #include "pipeline_report.h"
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 
 #include "gmaw/codegen/version.h"
@@ -10,15 +9,13 @@
 #include "gmaw/ident/html_report.h"
 #include "gmaw/ident/identification_report.h"
 #include "gmaw/ident/json_file.h"
+#include "gmaw/ident/number_text.h"
 
 namespace gmaw::pipeline {
 namespace {
 
 std::string Format(double value, const char* format = "%.4g") {
-  if (!std::isfinite(value)) return "-";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, value);
-  return buffer;
+  return std::isfinite(value) ? FormatDouble(format, value) : "-";
 }
 
 // The paper's table Id_results, for the identified parameters.

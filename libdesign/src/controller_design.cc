@@ -5,16 +5,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "gmaw/ident/number_text.h"
+
 namespace gmaw {
 namespace {
-
-std::string Microseconds(double t_s) {
-  if (!std::isfinite(t_s)) return "never";
-  std::ostringstream out;
-  out.precision(4);
-  out << t_s * 1e6 << " us";
-  return out.str();
-}
 
 // The closed loop's dI/dt of one phase is usable if measured and within
 // tolerance of its target.
@@ -78,9 +72,9 @@ void Finish(ControllerDesign* design, const ControllerDesignOptions& options) {
               << (ramp_ok ? "within " : "outside ") << options.didt_tolerance * 100
               << " %) over " << phase.phases << " phases; without noise "
               << clean.settled << " of " << clean.phases << " settle after the switch, at most "
-              << Microseconds(clean.settling_time_max_s) << " ("
+              << FormatMicroseconds(clean.settling_time_max_s) << " ("
               << (settles ? "within " : "beyond ")
-              << Microseconds(design->spec.phase(p).settling_time_s) << ")";
+              << FormatMicroseconds(design->spec.phase(p).settling_time_s) << ")";
     }
   }
   if (design->robustness) {
@@ -92,7 +86,7 @@ void Finish(ControllerDesign* design, const ControllerDesignOptions& options) {
       const RobustnessPhaseSummary& s = r.phase(p);
       message << "; " << PhaseName(p) << ": " << s.unstable << " unstable, "
               << s.meeting_settling << " settle in time, worst settling "
-              << Microseconds(s.worst_settling_time_s) << ", worst dI/dt error "
+              << FormatMicroseconds(s.worst_settling_time_s) << ", worst dI/dt error "
               << s.worst_didt_error * 100 << " %";
       if (s.models_missing_detections > 0) {
         message << " (" << s.models_missing_detections << " models miss " << PhaseName(p)

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "gmaw/design/controller_design.h"
+#include "gmaw/ident/number_text.h"
 
 namespace gmaw {
 namespace {
@@ -25,14 +26,6 @@ void Judge(PhaseDesign* d) {
                                       d->discrete_loop.settling_time_after_switch_s);
 }
 
-std::string Microseconds(double t_s) {
-  if (!std::isfinite(t_s)) return "never";
-  std::ostringstream out;
-  out.precision(4);
-  out << t_s * 1e6 << " us";
-  return out.str();
-}
-
 std::string Summary(const PhaseDesign& d) {
   const LoopAnalysis& z = d.discrete_loop;
   std::ostringstream out;
@@ -45,20 +38,20 @@ std::string Summary(const PhaseDesign& d) {
              !std::isfinite(z.settling_time_after_switch_s)) {
     out << "the discrete loop is stable but its response does not settle into the "
         << z.spec.settling_band * 100 << " % band (asked within "
-        << Microseconds(z.spec.settling_time_s) << ")";
+        << FormatMicroseconds(z.spec.settling_time_s) << ")";
   } else {
-    out << "the discrete loop settles in " << Microseconds(z.settling_time_from_response_s)
-        << " (after a phase change: " << Microseconds(z.settling_time_after_switch_s)
-        << ") against " << Microseconds(z.spec.settling_time_s) << " ("
+    out << "the discrete loop settles in " << FormatMicroseconds(z.settling_time_from_response_s)
+        << " (after a phase change: " << FormatMicroseconds(z.settling_time_after_switch_s)
+        << ") against " << FormatMicroseconds(z.spec.settling_time_s) << " ("
         << (d.meets_spec ? "meets the spec with " : "misses the spec by ")
-        << Microseconds(std::abs(d.settling_margin_s))
+        << FormatMicroseconds(std::abs(d.settling_margin_s))
         << (d.meets_spec ? " to spare" : "") << "), Ms "
         << z.margins.peak_sensitivity << ", gain margin " << z.margins.gain_margin_dB
         << " dB, phase margin " << z.margins.phase_margin_deg << " deg";
   }
   if (!d.meets_spec && std::isfinite(d.fastest_settling_time_s)) {
     out << "; the fastest settling at " << std::llround(1 / z.sample_time_s)
-        << " Hz is " << Microseconds(d.fastest_settling_time_s);
+        << " Hz is " << FormatMicroseconds(d.fastest_settling_time_s);
     if (std::isfinite(d.control_rate_that_meets_Hz)) {
       out << ", a control rate of " << std::llround(d.control_rate_that_meets_Hz)
           << " Hz would meet the spec";

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 
 #include <Eigen/Dense>
 
+#include "gmaw/ident/number_text.h"
 #include "ident_segment_recursion.h"
 #include "ident_start.h"
 
@@ -28,12 +28,6 @@ constexpr double kAtBound = 1e-6;
 // mean, or in volts for a mean under 1 V) is constant: there is no
 // cross-correlation to speak of.
 constexpr double kConstantInput = 1e-9;
-
-std::string Format(const char* format, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, value);
-  return buffer;
-}
 
 void Covariance(const PhaseModel& model, const FitPoint& point,
                 PhaseIdentification* result) {
@@ -253,7 +247,7 @@ void ComputeFit(const PhaseModel& model, const FitPoint& point,
 
 namespace {
 
-std::string Percent(double fraction) { return Format("%.2g", 100.0 * fraction); }
+std::string Percent(double fraction) { return FormatDouble("%.2g", 100.0 * fraction); }
 
 // What would determine a poorly determined parameter of this phase, from
 // what the data show.
@@ -267,9 +261,9 @@ std::string Remedy(const PhaseIdentification& result) {
     const double v_c = fit.current_mean_A * T / result.parameters[2].value;
     const double v_R1 = result.parameters[0].value * fit.current_mean_A;
     if (v_c < 0.5 * v_R1) {
-      return "Over a mean short circuit of " + Format("%.3g", T * 1e3) +
-             " ms the capacitor charges to only about " + Format("%.2g", v_c) +
-             " V, beside " + Format("%.2g", v_R1) +
+      return "Over a mean short circuit of " + FormatDouble("%.3g", T * 1e3) +
+             " ms the capacitor charges to only about " + FormatDouble("%.2g", v_c) +
+             " V, beside " + FormatDouble("%.2g", v_R1) +
              " V across R1, so C and the current R2 draws from it barely show in the "
              "current. Longer short circuits would determine R2 and C; an E_W "
              "excitation adds little, as C charges about as far whatever E_W does.";
@@ -277,8 +271,8 @@ std::string Remedy(const PhaseIdentification& result) {
     return "More short circuits (a longer log), or an E_W excitation during them (a "
            "PRBS or multisine; gmaw-sim can make such a log), would determine it.";
   }
-  return "The arcs' current spans only " + Format("%.0f", fit.current_min_A) + " to " +
-         Format("%.0f", fit.current_max_A) +
+  return "The arcs' current spans only " + FormatDouble("%.0f", fit.current_min_A) + " to " +
+         FormatDouble("%.0f", fit.current_max_A) +
          " A, which fixes the arc's line u = E_ac + R_arc i best near its middle. Arcs "
          "over a wider current range (a log at another E_W or wire feed, given together "
          "with this one), or an E_W excitation during the arcs, would determine it.";
@@ -317,7 +311,7 @@ std::vector<std::string> IdentificationWarnings(
     const std::string head = estimate.name + " (" + Meaning(estimate.name) + ")";
     if (estimate.at_bound) {
       warnings.push_back(head + " ran to the edge of its physical range (" +
-                         Format("%.3g", estimate.value) +
+                         FormatDouble("%.3g", estimate.value) +
                          "): these logs do not determine it, and the value is "
                          "no estimate. " + remedy());
     } else if (std::isnan(estimate.relative_std_error)) {
@@ -340,7 +334,7 @@ std::vector<std::string> IdentificationWarnings(
       // there are artefacts of the bound.
       if (first.at_bound || second.at_bound) continue;
       const std::string pair = first.name + " and " + second.name +
-                               " are correlated (r = " + Format("%.3f", r) + ")";
+                               " are correlated (r = " + FormatDouble("%.3f", r) + ")";
       // Both well inside the threshold: a fact about the experiment rather
       // than a flaw of this model.
       const double harmless = options.max_relative_std_error / 5.0;
@@ -365,7 +359,7 @@ std::vector<std::string> IdentificationWarnings(
         std::to_string(rc.autocorrelation_outside) + " of " +
         std::to_string(rc.autocorrelation.size()) +
         " lags lie outside the 99 % band of white noise (largest |r| = " +
-        Format("%.3f", largest) +
+        FormatDouble("%.3f", largest) +
         "). The model leaves part of the current's dynamics unexplained, or "
         "the transducer's noise is filtered, so the intervals are likely too "
         "narrow.");

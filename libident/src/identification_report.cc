@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 
 #include "gmaw/ident/identification_segment.h"
+#include "gmaw/ident/number_text.h"
 
 namespace gmaw {
 namespace {
@@ -18,10 +18,7 @@ constexpr std::size_t kWholeLogPoints = 3000;
 constexpr double kZoomCycles = 4.0;
 
 std::string Num(double value, const char* format = "%.4g") {
-  if (!std::isfinite(value)) return "n/a";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, value);
-  return buffer;
+  return std::isfinite(value) ? FormatDouble(format, value) : "n/a";
 }
 
 // The model's current and joint voltage over one log, each segment

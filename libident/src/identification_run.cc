@@ -13,6 +13,7 @@
 #include "gmaw/ident/identification_report.h"
 #include "gmaw/ident/json_file.h"
 #include "gmaw/ident/model_file.h"
+#include "gmaw/ident/number_text.h"
 
 namespace gmaw {
 namespace {
@@ -20,12 +21,6 @@ namespace {
 // The paper's table Id_results: the model's MSE over its experiment.
 constexpr double kPaperMseCurrent_A2 = 436.79;
 constexpr double kPaperMseVoltage_V2 = 10.59;
-
-std::string Printf(const char* format, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, value);
-  return buffer;
-}
 
 // The digest of a file, hashed in pieces as it is read: file_io's
 // Sha256OfFile first copies the whole file through a growing stream
@@ -67,9 +62,9 @@ std::vector<WeldLog> ReadLogs(const std::vector<std::string>& paths,
 }
 
 void FitLine(std::ostringstream& out, const FitStatistics& fit) {
-  out << "  fit: MSE " << Printf("%.4g", fit.mse_current_A2) << " A^2 (current), "
-      << Printf("%.4g", fit.mse_voltage_V2) << " V^2 (joint voltage); NRMSE "
-      << Printf("%.3g", fit.nrmse_current_pct) << " %; " << fit.segments
+  out << "  fit: MSE " << FormatDouble("%.4g", fit.mse_current_A2) << " A^2 (current), "
+      << FormatDouble("%.4g", fit.mse_voltage_V2) << " V^2 (joint voltage); NRMSE "
+      << FormatDouble("%.3g", fit.nrmse_current_pct) << " %; " << fit.segments
       << " segments, " << fit.samples << " samples\n";
 }
 
@@ -169,7 +164,7 @@ std::string IdentificationSummaryText(const IdentificationResult& result) {
   std::ostringstream out;
   for (const IdentificationSource& source : id.sources) {
     out << source.path << ": " << source.samples << " samples at "
-        << Printf("%.6g", source.rate_Hz / 1e3) << " kHz, " << source.short_circuits
+        << FormatDouble("%.6g", source.rate_Hz / 1e3) << " kHz, " << source.short_circuits
         << " short circuits, " << source.arcs << " arcs\n";
   }
   for (const PhaseIdentification* phase : {&id.short_circuit, &id.arc}) {
@@ -201,15 +196,15 @@ std::string IdentificationSummaryText(const IdentificationResult& result) {
     }
     for (const std::string& warning : phase->warnings) out << "  warning: " << warning << "\n";
   }
-  out << "both phases: MSE " << Printf("%.4g", id.mse_current_A2) << " A^2 and "
-      << Printf("%.4g", id.mse_voltage_V2) << " V^2 (the paper's model on its data: "
+  out << "both phases: MSE " << FormatDouble("%.4g", id.mse_current_A2) << " A^2 and "
+      << FormatDouble("%.4g", id.mse_voltage_V2) << " V^2 (the paper's model on its data: "
       << kPaperMseCurrent_A2 << " A^2 and " << kPaperMseVoltage_V2 << " V^2)\n";
   for (const ModelValidation& v : result.validations) {
     out << "validation on " << v.source.path << ": MSE "
-        << Printf("%.4g", v.mse_current_A2) << " A^2 and "
-        << Printf("%.4g", v.mse_voltage_V2) << " V^2 (short circuit NRMSE "
-        << Printf("%.3g", v.short_circuit.nrmse_current_pct) << " %, arc "
-        << Printf("%.3g", v.arc.nrmse_current_pct) << " %)\n";
+        << FormatDouble("%.4g", v.mse_current_A2) << " A^2 and "
+        << FormatDouble("%.4g", v.mse_voltage_V2) << " V^2 (short circuit NRMSE "
+        << FormatDouble("%.3g", v.short_circuit.nrmse_current_pct) << " %, arc "
+        << FormatDouble("%.3g", v.arc.nrmse_current_pct) << " %)\n";
   }
   return out.str();
 }

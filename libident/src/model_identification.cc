@@ -2,22 +2,18 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <stdexcept>
 
 #include "gmaw/ident/errors.h"
 #include "gmaw/ident/identification_sensitivity.h"
+#include "gmaw/ident/number_text.h"
 #include "ident_problem.h"
 #include "ident_statistics.h"
 
 namespace gmaw {
 namespace {
 
-std::string Volts(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3g V", value);
-  return buffer;
-}
+std::string Volts(double value) { return FormatDouble("%.3g V", value); }
 
 IdentificationSource Describe(const WeldLog& log,
                               const std::vector<PhaseSegment>& segments) {
