@@ -30,6 +30,18 @@ CircuitModel WithLogShift(CircuitModel model, Phase phase, int j, double shift) 
   return model;
 }
 
+// The segments of `phase` in 50 ms of a simulated log of `model`, with
+// the log their samples point into.
+struct PhaseData {
+  PhaseData(const CircuitModel& model, Phase phase)
+      : logs{testing::SimulateLog(model, {.duration_s = 0.05}).log},
+        segments{SegmentPhases(logs.front())},
+        data(PrepareIdentificationData(logs, segments, phase, {})) {}
+  const std::vector<WeldLog> logs;
+  const std::vector<std::vector<PhaseSegment>> segments;
+  const IdentificationData data;
+};
+
 class SensitivityTest : public ::testing::TestWithParam<Phase> {};
 
 TEST_P(SensitivityTest, PlantDerivativesAgreeWithCentralDifferencesOfThePlant) {
@@ -60,10 +72,8 @@ TEST_P(SensitivityTest, PlantDerivativesAgreeWithCentralDifferencesOfThePlant) {
 TEST_P(SensitivityTest, SegmentSensitivitiesAgreeWithCentralDifferencesOfTheSimulation) {
   const Phase phase = GetParam();
   const CircuitModel model = testing::FastCapacitorCircuit();
-  const ProcessSimulation simulation = testing::SimulateLog(model, {.duration_s = 0.05});
-  const std::vector<WeldLog> logs = {simulation.log};
-  const std::vector<std::vector<PhaseSegment>> segments = {SegmentPhases(logs.front())};
-  const IdentificationData data = PrepareIdentificationData(logs, segments, phase, {});
+  const PhaseData phase_data(model, phase);
+  const IdentificationData& data = phase_data.data;
   ASSERT_FALSE(data.segments.empty());
   const IdentificationSegment& segment = data.segments.front();
   const double i0 = segment.i_w_A[0];
@@ -106,10 +116,8 @@ TEST_P(SensitivityTest, ThePredictionIsTheSharedPlantRunFromTheSwitch) {
   // one: run SwitchedPlant over the same steps and compare.
   const Phase phase = GetParam();
   const CircuitModel model = testing::PaperCircuit();
-  const ProcessSimulation simulation = testing::SimulateLog(model, {.duration_s = 0.05});
-  const std::vector<WeldLog> logs = {simulation.log};
-  const std::vector<std::vector<PhaseSegment>> segments = {SegmentPhases(logs.front())};
-  const IdentificationData data = PrepareIdentificationData(logs, segments, phase, {});
+  const PhaseData phase_data(model, phase);
+  const IdentificationData& data = phase_data.data;
   ASSERT_FALSE(data.segments.empty());
   const IdentificationSegment& segment = data.segments.front();
   const double i0 = 150.0;
@@ -117,7 +125,7 @@ TEST_P(SensitivityTest, ThePredictionIsTheSharedPlantRunFromTheSwitch) {
   PredictSegment(model, phase, DiscretiseSteps(model, phase, data.steps_s), segment, i0, false, &prediction);
 
   SwitchedPlant plant(model, phase, i0);
-  const WeldLog& log = logs.front();
+  const WeldLog& log = phase_data.logs.front();
   const std::size_t b = segment.begin;
   plant.Advance(log.e_w_V[b - 1], 0.5 * (log.time_s[b] - log.time_s[b - 1]));
   // Rounding of the step table (1e-4 of a step) and of the exponential.
