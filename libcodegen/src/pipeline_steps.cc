@@ -75,17 +75,28 @@ void CopyFirmwareTree(const std::string& from, const std::string& to) {
   }
 }
 
-std::map<std::string, long> ReadSizeReport(const std::string& path) {
-  std::map<std::string, long> sizes;
+namespace {
+
+// The lines "KEY NUMBER" of a text file (gmaw_fw.size.txt, the QEMU test
+// image's output), by key; other lines are passed over.
+template <typename Number>
+std::map<std::string, Number> ReadKeyNumberLines(const std::string& path) {
+  std::map<std::string, Number> values;
   std::ifstream in(path);
   std::string line;
   while (std::getline(in, line)) {
     std::istringstream fields(line);
     std::string key;
-    long value = 0;
-    if (fields >> key >> value) sizes[key] = value;
+    Number value = 0;
+    if (fields >> key >> value && fields.eof()) values[key] = value;
   }
-  return sizes;
+  return values;
+}
+
+}  // namespace
+
+std::map<std::string, long> ReadSizeReport(const std::string& path) {
+  return ReadKeyNumberLines<long>(path);
 }
 
 void MeasureInstructionsPerStep(const std::string& image, const std::string& log_path,
@@ -103,15 +114,7 @@ void MeasureInstructionsPerStep(const std::string& image, const std::string& log
     build->qemu_message = "the QEMU test image exited with status " + std::to_string(status);
     return;
   }
-  std::map<std::string, double> values;
-  std::ifstream in(log_path);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream fields(line);
-    std::string key;
-    double value = 0;
-    if (fields >> key >> value && fields.eof()) values[key] = value;
-  }
+  std::map<std::string, double> values = ReadKeyNumberLines<double>(log_path);
   const auto has = [&](const char* key) { return values.count(key) > 0; };
   if (!(has("calibration_ticks") && has("calibration_instructions") && has("steps") &&
         has("step_ticks_total") && has("step_ticks_max")) ||

@@ -29,7 +29,7 @@ struct FirmwareBuild {
   std::string qemu_message;
 };
 
-// Parses gmaw_fw.size.txt ("key value" lines).
+// Parses gmaw_fw.size.txt: its "key value" lines, by key.
 std::map<std::string, long> ReadSizeReport(const std::string& path);
 
 // Runs the QEMU test image and fills the instruction figures; leaves them
