@@ -10,13 +10,12 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "gmaw/design/controller_config.h"
 #include "gmaw/ident/file_io.h"
 #include "gmaw/ident/json_file.h"
 #include "gmaw/ident/weld_log.h"
+#include "testing/scratch_dir.h"
 #include "gmaw_sim_cli.h"
 
 namespace gmaw {
@@ -37,20 +36,16 @@ SimToolOptions Parse(std::vector<std::string> args) {
 }
 
 int RunTool(const std::string& arguments) {
-  const char* bin = std::getenv("GMAW_BIN_DIR");
-  const std::string dir = bin != nullptr ? bin : std::string(GMAW_BINARY_DIR) + "/apps";
-  const std::string command = "'" + dir + "/gmaw-sim' " + arguments + " > /dev/null 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return testing::RunShell("'" + testing::BinDir() + "/gmaw-sim' " + arguments +
+                           " > /dev/null 2>&1");
 }
 
-class ClosedLoopSimTool : public ::testing::Test {
+class ClosedLoopSimTool : public testing::ScratchDirTest {
  protected:
+  ClosedLoopSimTool() : ScratchDirTest("gmaw-sim-design") {}
+
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("gmaw-sim-design-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
+    ScratchDirTest::SetUp();
     // The part of a design.json that gmaw-sim reads: the paper's 10 %
     // gains under the paper's spec.
     table_ = MakeControllerConfig(ReadGainsFile(kData + "gains-paper-10pct.json"),
@@ -60,10 +55,7 @@ class ClosedLoopSimTool : public ::testing::Test {
     design["controller"] = ControllerConfigToJson(table_);
     WriteFileAtomically(Path("design.json"), DumpJson(design));
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Path(const char* name) const { return (dir_ / name).string(); }
 
-  std::filesystem::path dir_;
   ControllerConfig table_;
 };
 

@@ -4,7 +4,6 @@
 #include "gmaw/design/design_file.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -15,6 +14,7 @@
 #include "gmaw/ident/errors.h"
 #include "gmaw/ident/file_io.h"
 #include "gmaw/ident/json_file.h"
+#include "testing/scratch_dir.h"
 
 namespace gmaw {
 namespace {
@@ -48,8 +48,10 @@ DesignSources Sources() {
   return s;
 }
 
-class DesignFileTest : public ::testing::Test {
+class DesignFileTest : public testing::ScratchDirTest {
  protected:
+  DesignFileTest() : ScratchDirTest("gmaw-design-file") {}
+
   static void SetUpTestSuite() {
     design_ = new ControllerDesign(DesignController(
         ReadCircuitModel(kData + "model-paper.json"), ReadControlSpec(kData + "spec-paper.json"),
@@ -59,17 +61,8 @@ class DesignFileTest : public ::testing::Test {
     delete design_;
     design_ = nullptr;
   }
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("gmaw-design-file-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
 
   static ControllerDesign* design_;
-  std::filesystem::path dir_;
 };
 ControllerDesign* DesignFileTest::design_ = nullptr;
 

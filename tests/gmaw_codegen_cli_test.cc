@@ -5,11 +5,9 @@
 
 #include "gmaw_codegen_cli.h"
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -20,6 +18,7 @@
 #include "gmaw/codegen/version.h"
 #include "gmaw/ident/file_io.h"
 #include "gmaw/ident/json_file.h"
+#include "testing/scratch_dir.h"
 
 namespace gmaw {
 namespace {
@@ -65,24 +64,21 @@ struct ToolRun {
 };
 
 ToolRun RunCodegenTool(const std::string& arguments) {
-  const char* bin = std::getenv("GMAW_BIN_DIR");
   // ctest runs the cases as parallel processes: one log each.
   const std::string log =
       ::testing::TempDir() + "gmaw_codegen_cli_" + std::to_string(::getpid()) + ".log";
-  const std::string command =
-      std::string(bin != nullptr ? bin : "") + "/gmaw-codegen " + arguments + " >" + log + " 2>&1";
-  const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadFile(log)};
+  const int status =
+      testing::RunShell(testing::BinDir() + "/gmaw-codegen " + arguments + " >" + log + " 2>&1");
+  return {status, ReadFile(log)};
 }
 
 // A firmware tree with the real template and no header yet.
-class GmawCodegenTool : public ::testing::Test {
+class GmawCodegenTool : public testing::ScratchDirTest {
  protected:
+  GmawCodegenTool() : ScratchDirTest("gmaw-codegen-tool"), firmware_(Path("firmware")) {}
+
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    firmware_ = ::testing::TempDir() + "gmaw_codegen_" + info->name() + "_" +
-                std::to_string(::getpid());
-    fs::remove_all(firmware_);
+    ScratchDirTest::SetUp();
     fs::create_directories(firmware_ + "/templates");
     WriteFileAtomically(firmware_ + "/templates/gain_table.hpp.in",
                         ReadFile(DefaultFirmwareDir() + "/templates/gain_table.hpp.in"));
@@ -100,7 +96,7 @@ class GmawCodegenTool : public ::testing::Test {
     return path;
   }
 
-  std::string firmware_;
+  const std::string firmware_;
 };
 
 TEST_F(GmawCodegenTool, WritesTheGoldenHeaderForTheFixtureAndExitsZero) {

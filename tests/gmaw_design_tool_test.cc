@@ -2,42 +2,28 @@
 // INTERFACES.md, and outputs left as they were when it fails.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "gmaw/ident/file_io.h"
 #include "gmaw/ident/json_file.h"
+#include "testing/scratch_dir.h"
 
 namespace gmaw {
 namespace {
 
 const std::string kData = std::string(GMAW_SOURCE_DIR) + "/data/";
 
-class GmawDesignTool : public ::testing::Test {
+class GmawDesignTool : public testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("gmaw-design-tool-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  GmawDesignTool() : ScratchDirTest("gmaw-design-tool") {}
 
   // Runs gmaw-design with `arguments`; its stdout and stderr go to files.
   int Run(const std::string& arguments) const {
-    const char* bin = std::getenv("GMAW_BIN_DIR");
-    const std::string dir = bin != nullptr ? bin : std::string(GMAW_BINARY_DIR) + "/apps";
-    const std::string command = "'" + dir + "/gmaw-design' " + arguments + " > '" +
-                                Path("stdout") + "' 2> '" + Path("stderr") + "'";
-    const int status = std::system(command.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return testing::RunShell("'" + testing::BinDir() + "/gmaw-design' " + arguments + " > '" +
+                             Path("stdout") + "' 2> '" + Path("stderr") + "'");
   }
   std::string Stdout() const { return ReadFile(Path("stdout")); }
   std::string Stderr() const { return ReadFile(Path("stderr")); }
@@ -53,8 +39,6 @@ class GmawDesignTool : public ::testing::Test {
     WriteFileAtomically(path, text);
     return path;
   }
-
-  std::filesystem::path dir_;
 };
 
 const std::string kPaper = "--model '" + kData + "model-paper.json' --spec '" + kData +

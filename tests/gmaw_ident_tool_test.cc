@@ -2,11 +2,7 @@
 // (INTERFACES.md: 2 bad input, 3 a result not to be used) with messages a
 // welding engineer can act on, and outputs left untouched on failure.
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -22,6 +18,7 @@
 #include "gmaw/ident/process_simulator.h"
 #include "gmaw/ident/weld_log.h"
 #include "testing/ident_simulated_logs.h"
+#include "testing/scratch_dir.h"
 
 namespace gmaw {
 namespace {
@@ -36,26 +33,15 @@ struct Outcome {
   std::string output;  // stdout and stderr
 };
 
-class GmawIdentTool : public ::testing::Test {
+class GmawIdentTool : public testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("gmaw-ident-tool-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  GmawIdentTool() : ScratchDirTest("gmaw-ident-tool") {}
 
   Outcome Run(const std::string& arguments) const {
-    const char* bin = std::getenv("GMAW_BIN_DIR");
-    const std::string dir = bin != nullptr ? bin : std::string(GMAW_BINARY_DIR) + "/apps";
     const std::string captured = Path("output.txt");
-    const std::string command =
-        "'" + dir + "/gmaw-ident' " + arguments + " > '" + captured + "' 2>&1";
     Outcome outcome;
-    const int status = std::system(command.c_str());
-    outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    outcome.status = testing::RunShell("'" + testing::BinDir() + "/gmaw-ident' " + arguments +
+                                       " > '" + captured + "' 2>&1");
     outcome.output = ReadFile(captured);
     return outcome;
   }
@@ -66,8 +52,6 @@ class GmawIdentTool : public ::testing::Test {
     WriteWeldLog(Path(name), simulation.log);
     return Path(name);
   }
-
-  std::filesystem::path dir_;
 };
 
 TEST_F(GmawIdentTool, IdentifiesThePapersLogAndWritesAModelTheOtherToolsRead) {

@@ -5,7 +5,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +18,7 @@
 #include "gmaw/ident/file_io.h"
 #include "gmaw/ident/json_file.h"
 #include "gmaw/ident/weld_log.h"
+#include "testing/scratch_dir.h"
 #include "testing/synthetic_weld_log.h"
 
 namespace gmaw {
@@ -35,16 +35,9 @@ MetricsToolOptions Parse(std::vector<std::string> args) {
   return options;
 }
 
-class GmawMetricsRun : public ::testing::Test {
+class GmawMetricsRun : public testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("gmaw-metrics-cli-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Path(const char* name) const { return (dir_ / name).string(); }
+  GmawMetricsRun() : ScratchDirTest("gmaw-metrics-cli") {}
 
   // A synthetic weld in gmaw's own format.
   std::string WriteSyntheticLog(const char* name, std::uint64_t seed) const {
@@ -58,22 +51,17 @@ class GmawMetricsRun : public ::testing::Test {
     WriteWeldLog(path, log);
     return path;
   }
-
-  std::filesystem::path dir_;
 };
 
 // The built tool's exit status; its stderr goes to `err` if given.
 int RunBuiltTool(const std::string& arguments, std::string* err = nullptr) {
-  const char* bin = std::getenv("GMAW_BIN_DIR");
-  const std::string dir = bin != nullptr ? bin : std::string(GMAW_BINARY_DIR) + "/apps";
   const std::string err_path = std::filesystem::temp_directory_path() /
                                ("gmaw-metrics-err-" + std::to_string(::getpid()));
-  const std::string command =
-      "'" + dir + "/gmaw-metrics' " + arguments + " > /dev/null 2> '" + err_path + "'";
-  const int status = std::system(command.c_str());
+  const int status = testing::RunShell("'" + testing::BinDir() + "/gmaw-metrics' " + arguments +
+                                       " > /dev/null 2> '" + err_path + "'");
   if (err != nullptr) *err = ReadFile(err_path);
   std::filesystem::remove(err_path);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return status;
 }
 
 const std::string kSampleLog = std::string(GMAW_SOURCE_DIR) + "/data/openloop-paper.csv";

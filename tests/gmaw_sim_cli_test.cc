@@ -10,12 +10,11 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "gmaw/ident/file_io.h"
 #include "gmaw/ident/json_file.h"
 #include "gmaw/ident/weld_log.h"
+#include "testing/scratch_dir.h"
 
 namespace gmaw {
 namespace {
@@ -32,26 +31,14 @@ SimToolOptions Parse(std::vector<std::string> args) {
   return options;
 }
 
-class GmawSimRun : public ::testing::Test {
+class GmawSimRun : public testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("gmaw-sim-cli-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Path(const char* name) const { return (dir_ / name).string(); }
-
-  std::filesystem::path dir_;
+  GmawSimRun() : ScratchDirTest("gmaw-sim-cli") {}
 };
 
 int RunTool(const std::string& arguments) {
-  const char* bin = std::getenv("GMAW_BIN_DIR");
-  const std::string dir = bin != nullptr ? bin : std::string(GMAW_BINARY_DIR) + "/apps";
-  const std::string command = "'" + dir + "/gmaw-sim' " + arguments + " > /dev/null 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return testing::RunShell("'" + testing::BinDir() + "/gmaw-sim' " + arguments +
+                           " > /dev/null 2>&1");
 }
 
 TEST(GmawSimCli, WithOnlyTheRequiredOptionsEverythingElseIsTheLibrarysDefault) {

@@ -3,8 +3,6 @@
 
 #include "gmaw/ident/model_file.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -17,12 +15,15 @@
 #include "gmaw/ident/file_io.h"
 #include "gmaw/ident/json_file.h"
 #include "testing/ident_simulated_logs.h"
+#include "testing/scratch_dir.h"
 
 namespace gmaw {
 namespace {
 
-class ModelFile : public ::testing::Test {
+class ModelFile : public testing::ScratchDirTest {
  protected:
+  ModelFile() : ScratchDirTest("gmaw-model-file") {}
+
   static void SetUpTestSuite() {
     const ProcessSimulation simulation =
         testing::SimulateLog(testing::PaperCircuit(), {.duration_s = 0.5, .seed = 41});
@@ -33,17 +34,9 @@ class ModelFile : public ::testing::Test {
     delete result_;
     delete logs_;
   }
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("gmaw-model-file-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
 
   static std::vector<WeldLog>* logs_;
   static ModelIdentification* result_;
-  std::filesystem::path dir_;
 };
 
 std::vector<WeldLog>* ModelFile::logs_ = nullptr;
@@ -75,11 +68,11 @@ TEST_F(ModelFile, HoldsEveryKeyOfTheInterfaceForBothPhases) {
 }
 
 TEST_F(ModelFile, IsReadBackByTheModelReaderWithTheIdentifiedValues) {
-  const std::string log_path = (dir_ / "log.csv").string();
+  const std::string log_path = Path("log.csv");
   WriteWeldLog(log_path, logs_->front());
   ModelIdentification result = *result_;
   result.sources.front().path = log_path;
-  const std::string path = (dir_ / "m.json").string();
+  const std::string path = Path("m.json");
   WriteModelFile(path, result, {});
   const CircuitModel model = ReadCircuitModel(path);
   EXPECT_EQ(model.short_circuit.R1_ohm, result.model.short_circuit.R1_ohm);

@@ -15,21 +15,17 @@
 #include "gmaw/ident/file_io.h"
 #include "gmaw/ident/json_file.h"
 #include "gmaw/ident/weld_log.h"
+#include "testing/scratch_dir.h"
 
 namespace gmaw {
 namespace {
 
 const std::string kData = std::string(GMAW_SOURCE_DIR) + "/data/";
 
-std::string BinDir() {
-  const char* dir = std::getenv("GMAW_BIN_DIR");
-  return dir != nullptr ? dir : std::string(GMAW_BINARY_DIR) + "/apps";
-}
-
 TEST(SampleData, RegenerateShRemakesTheOpenLoopLogAndItsTruthByteForByte) {
   const std::filesystem::path out = std::filesystem::temp_directory_path() /
                                     ("gmaw-sample-data-" + std::to_string(::getpid()));
-  const std::string command = "GMAW_BIN_DIR='" + BinDir() + "' '" + kData +
+  const std::string command = "GMAW_BIN_DIR='" + testing::BinDir() + "' '" + kData +
                               "regenerate.sh' '" + out.string() + "' > /dev/null";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   for (const char* name : {"openloop-paper.csv", "openloop-paper.truth.json"}) {
