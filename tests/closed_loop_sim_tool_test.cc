@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -15,6 +16,7 @@
 #include "gmaw/ident/file_io.h"
 #include "gmaw/ident/json_file.h"
 #include "gmaw/ident/weld_log.h"
+#include "testing/parse_tool_options.h"
 #include "testing/scratch_dir.h"
 #include "gmaw_sim_cli.h"
 
@@ -27,12 +29,7 @@ const std::string kData = std::string(GMAW_SOURCE_DIR) + "/data/";
 const std::string kModel = kData + "model-paper.json";
 
 SimToolOptions Parse(std::vector<std::string> args) {
-  CLI::App app{"", "gmaw-sim"};
-  SimToolOptions options;
-  AddSimOptions(app, options);
-  std::reverse(args.begin(), args.end());  // CLI11 takes them last first
-  app.parse(args);
-  return options;
+  return testing::ParseToolOptions<SimToolOptions>("gmaw-sim", AddSimOptions, std::move(args));
 }
 
 int RunTool(const std::string& arguments) {

@@ -7,9 +7,9 @@
 
 #include <unistd.h>
 
-#include <algorithm>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -18,6 +18,7 @@
 #include "gmaw/codegen/version.h"
 #include "gmaw/ident/file_io.h"
 #include "gmaw/ident/json_file.h"
+#include "testing/parse_tool_options.h"
 #include "testing/scratch_dir.h"
 
 namespace gmaw {
@@ -31,12 +32,7 @@ const std::string kDesign = kGolden + "design-fixture-paper-5pct.json";
 const std::string kOtherDesign = kGolden + "design-fixture-paper-10pct.json";
 
 CodegenOptions Parse(std::vector<std::string> args) {
-  CLI::App app{"", "gmaw-codegen"};
-  CodegenOptions options;
-  AddCodegenOptions(app, options);
-  std::reverse(args.begin(), args.end());  // CLI11 takes them last first
-  app.parse(args);
-  return options;
+  return testing::ParseToolOptions<CodegenOptions>("gmaw-codegen", AddCodegenOptions, std::move(args));
 }
 
 TEST(GmawCodegenParser, NeedsADesign) {

@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "testing/parse_tool_options.h"
 
 namespace gmaw {
 namespace {
@@ -17,12 +19,7 @@ const std::string kSpec = kData + "spec-paper.json";
 const std::string kGains = kData + "gains-paper-5pct.json";
 
 DesignToolOptions Parse(std::vector<std::string> args) {
-  CLI::App app{"", "gmaw-design"};
-  DesignToolOptions options;
-  AddDesignOptions(app, options);
-  std::reverse(args.begin(), args.end());  // CLI11 takes them last first
-  app.parse(args);
-  return options;
+  return testing::ParseToolOptions<DesignToolOptions>("gmaw-design", AddDesignOptions, std::move(args));
 }
 
 TEST(GmawDesignCli, ReadsADesignsInputsAndOutputs) {

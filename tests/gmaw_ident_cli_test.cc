@@ -3,12 +3,14 @@
 
 #include "gmaw_ident_cli.h"
 
-#include <algorithm>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "testing/parse_tool_options.h"
 
 namespace gmaw {
 namespace {
@@ -16,12 +18,7 @@ namespace {
 const std::string kLog = std::string(GMAW_SOURCE_DIR) + "/data/openloop-paper.csv";
 
 IdentToolOptions Parse(std::vector<std::string> args) {
-  CLI::App app{"", "gmaw-ident"};
-  IdentToolOptions options;
-  AddIdentOptions(app, options);
-  std::reverse(args.begin(), args.end());  // CLI11 takes them last first
-  app.parse(args);
-  return options;
+  return testing::ParseToolOptions<IdentToolOptions>("gmaw-ident", AddIdentOptions, std::move(args));
 }
 
 TEST(GmawIdentCli, WithOnlyTheRequiredOptionsTheFitIsThePapersCriterion) {

@@ -7,17 +7,18 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gmaw/ident/file_io.h"
 #include "gmaw/ident/json_file.h"
 #include "gmaw/ident/weld_log.h"
+#include "testing/parse_tool_options.h"
 #include "testing/scratch_dir.h"
 #include "testing/synthetic_weld_log.h"
 
@@ -27,12 +28,7 @@ namespace {
 using ::testing::HasSubstr;
 
 MetricsToolOptions Parse(std::vector<std::string> args) {
-  CLI::App app{"", "gmaw-metrics"};
-  MetricsToolOptions options;
-  AddMetricsOptions(app, options);
-  std::reverse(args.begin(), args.end());  // CLI11 takes them last first
-  app.parse(args);
-  return options;
+  return testing::ParseToolOptions<MetricsToolOptions>("gmaw-metrics", AddMetricsOptions, std::move(args));
 }
 
 class GmawMetricsRun : public testing::ScratchDirTest {

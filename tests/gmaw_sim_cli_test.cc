@@ -3,10 +3,10 @@
 
 #include "gmaw_sim_cli.h"
 
-#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -14,6 +14,7 @@
 #include "gmaw/ident/file_io.h"
 #include "gmaw/ident/json_file.h"
 #include "gmaw/ident/weld_log.h"
+#include "testing/parse_tool_options.h"
 #include "testing/scratch_dir.h"
 
 namespace gmaw {
@@ -23,12 +24,7 @@ const std::string kModel = std::string(GMAW_SOURCE_DIR) + "/data/model-paper.jso
 
 // Parses `args` (after the program name) into fresh options.
 SimToolOptions Parse(std::vector<std::string> args) {
-  CLI::App app{"", "gmaw-sim"};
-  SimToolOptions options;
-  AddSimOptions(app, options);
-  std::reverse(args.begin(), args.end());  // CLI11 takes them last first
-  app.parse(args);
-  return options;
+  return testing::ParseToolOptions<SimToolOptions>("gmaw-sim", AddSimOptions, std::move(args));
 }
 
 class GmawSimRun : public testing::ScratchDirTest {
