@@ -20,7 +20,14 @@ option(GMAW_BUILD_FIRMWARE "Cross-compile the firmware (needs gcc-arm-none-eabi)
 
 include(GNUInstallDirs)
 include(cmake/GmawWarnings.cmake)
+include(cmake/GmawPart.cmake)
 
+# The sanitizer build's own type: -O1 (the sanitizers' recommendation: fast
+# enough to run, a stack trace that still points at the line) with NDEBUG
+# as the release, and line tables only: all a sanitizer's stack trace needs,
+# at a fraction of full debug information's compile and link time.
+set(CMAKE_C_FLAGS_SANITIZE "-O1 -g1 -DNDEBUG" CACHE STRING "C flags of the Sanitize build type")
+set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g1 -DNDEBUG" CACHE STRING "C++ flags of the Sanitize build type")
 if(GMAW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -46,10 +53,6 @@ add_subdirectory(libdesign)
 add_subdirectory(libcodegen)
 add_subdirectory(apps)
 
-# The pipeline finds the shipped data and firmware template in the install
-# tree, or else in this source tree.
-set_source_files_properties(libcodegen/src/pipeline.cc DIRECTORY libcodegen PROPERTIES
-  COMPILE_DEFINITIONS "GMAW_INSTALLED_DATA_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/gmaw\";GMAW_SOURCE_TREE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}\"")
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gmaw/data)
 install(DIRECTORY firmware_template/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gmaw/firmware_template
   PATTERN "build*" EXCLUDE)

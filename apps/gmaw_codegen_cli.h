@@ -12,7 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "gmaw/codegen/gain_table_codegen.h"
-#include "gmaw/ident/errors.h"
+#include "gmaw/core/errors.h"
 
 namespace gmaw {
 

@@ -14,7 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "gmaw/design/design_command.h"
-#include "gmaw/ident/errors.h"
+#include "gmaw/core/errors.h"
 
 namespace gmaw {
 

@@ -15,7 +15,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "gmaw/ident/errors.h"
+#include "gmaw/core/errors.h"
 #include "gmaw/ident/identification_run.h"
 
 namespace gmaw {

@@ -14,9 +14,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "gmaw/ident/errors.h"
-#include "gmaw/ident/json_file.h"
-#include "gmaw/ident/weld_metrics.h"
+#include "gmaw/core/errors.h"
+#include "gmaw/core/json_file.h"
+#include "gmaw/log/weld_metrics.h"
 
 namespace gmaw {
 

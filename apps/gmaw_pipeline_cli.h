@@ -11,9 +11,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "gmaw/codegen/pipeline.h"
+#include "gmaw/pipeline/pipeline.h"
 #include "gmaw/ident/identification_run.h"
-#include "gmaw/ident/errors.h"
+#include "gmaw/core/errors.h"
 
 namespace gmaw {
 

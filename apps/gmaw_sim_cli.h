@@ -17,8 +17,8 @@
 #include <CLI/CLI.hpp>
 
 #include "gmaw/design/closed_loop_simulation.h"
-#include "gmaw/ident/errors.h"
-#include "gmaw/ident/process_simulator.h"
+#include "gmaw/core/errors.h"
+#include "gmaw/sim/process_simulator.h"
 
 namespace gmaw {
 

@@ -15,7 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "gmaw/codegen/version.h"
-#include "gmaw/ident/errors.h"
+#include "gmaw/core/errors.h"
 
 namespace gmaw {
 

@@ -11,7 +11,7 @@
 #include "gmaw/controller/switched_current_controller.h"
 #include "gmaw/design/closed_loop_simulation.h"
 #include "gmaw/design/controller_config.h"
-#include "gmaw/ident/random.h"
+#include "gmaw/core/random.h"
 
 namespace gmaw {
 namespace {

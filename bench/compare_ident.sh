@@ -24,12 +24,8 @@ build=${1:-$root/build/release}
 python=/usr/bin/python3  # Debian's, with python3-scipy and python3-numpy
 ident=$build/apps/gmaw-ident
 bench=$build/bench/identification_bench
-for program in "$ident" "$bench"; do
-  if [[ ! -x $program ]]; then
-    echo "compare_ident.sh: $program not built (cmake --build $build)" >&2
-    exit 2
-  fi
-done
+source "$root/bench/require_built.sh"
+require_built compare_ident.sh "$build" "$ident" "$bench"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 log=$work/openloop-2s-100kHz.csv

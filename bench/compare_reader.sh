@@ -12,10 +12,8 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build/release}
 bench=$build/bench/weld_log_bench
 python=/usr/bin/python3  # Debian's, with python3-numpy
-if [[ ! -x $bench ]]; then
-  echo "compare_reader.sh: $bench not built (cmake --build $build --target weld_log_bench)" >&2
-  exit 2
-fi
+source "$root/bench/require_built.sh"
+require_built compare_reader.sh "$build" "$bench"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 log=$work/weld-log-50MB.csv

@@ -22,12 +22,8 @@ seeds=${2:-20}
 python=/usr/bin/python3
 sim=$build/apps/gmaw-sim
 ident=$build/apps/gmaw-ident
-for program in "$sim" "$ident"; do
-  if [[ ! -x $program ]]; then
-    echo "ident_accuracy.sh: $program not built (cmake --build $build)" >&2
-    exit 2
-  fi
-done
+source "$root/bench/require_built.sh"
+require_built ident_accuracy.sh "$build" "$sim" "$ident"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 known=L_H=1.8e-4,RL_ohm=0.016

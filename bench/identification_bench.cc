@@ -24,8 +24,8 @@
 
 #include "gmaw/ident/identification_sensitivity.h"
 #include "gmaw/ident/model_identification.h"
-#include "gmaw/ident/process_simulator.h"
-#include "gmaw/ident/weld_log.h"
+#include "gmaw/sim/process_simulator.h"
+#include "gmaw/log/weld_log.h"
 
 namespace {
 

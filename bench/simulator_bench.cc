@@ -3,8 +3,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "gmaw/ident/process_simulator.h"
-#include "gmaw/ident/weld_log.h"
+#include "gmaw/sim/process_simulator.h"
+#include "gmaw/log/weld_log.h"
 
 namespace gmaw {
 namespace {

@@ -19,9 +19,9 @@
 #include <string_view>
 #include <vector>
 
-#include "gmaw/ident/file_io.h"
-#include "gmaw/ident/random.h"
-#include "gmaw/ident/weld_log.h"
+#include "gmaw/core/file_io.h"
+#include "gmaw/core/random.h"
+#include "gmaw/log/weld_log.h"
 
 namespace {
 

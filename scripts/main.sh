@@ -6,5 +6,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DGMAW_WERROR=ON >/dev/null
-cmake --build build/release -j "$(nproc)"
+# Only what the main job runs: the pipeline builds the firmware itself.
+cmake --build build/release -j "$(nproc)" --target gmaw-pipeline
 exec ./build/release/apps/gmaw-pipeline "$@"

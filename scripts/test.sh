@@ -2,35 +2,42 @@
 # The test command: installs what is missing, builds gmaw (with warnings as
 # errors) and runs every test; then the same tests under AddressSanitizer
 # and UndefinedBehaviorSanitizer; then the weld-log reader's fuzzer for a
-# bounded time, with its past crash inputs as regression tests.
+# bounded time, with its past crash inputs as regression tests. Each stage
+# is a preset of CMakePresets.json, so a developer can run any one alone
+# (README: "The inner loop"). Prints how long each stage took.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
-jobs=$(nproc)
 fuzz_seconds=${GMAW_FUZZ_SECONDS:-60}
 start=$(date +%s)
+stage_start=$start
+stage_done() {
+  local now
+  now=$(date +%s)
+  echo "== $1 took $(( now - stage_start )) s"
+  stage_start=$now
+}
 
 "$root/scripts/install-deps.sh"
 
 echo "== release build and tests"
-cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DGMAW_WERROR=ON >/dev/null
-cmake --build build/release -j "$jobs"
-ctest --test-dir build/release --output-on-failure -j "$jobs"
+cmake --preset release >/dev/null
+cmake --build --preset release -j "$(nproc)"
+stage_done "release build"
+ctest --preset release -j "$(nproc)"
+stage_done "release tests"
 
 echo "== sanitizer build (ASan + UBSan) and tests"
-cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGMAW_SANITIZE=ON \
-  -DGMAW_WERROR=ON -DGMAW_BUILD_BENCHMARKS=OFF -DGMAW_BUILD_FIRMWARE=OFF >/dev/null
-cmake --build build/sanitize -j "$jobs"
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build/sanitize --output-on-failure -j "$jobs" -LE firmware
+cmake --preset sanitize >/dev/null
+cmake --build --preset sanitize -j "$(nproc)"
+stage_done "sanitizer build"
+ctest --preset sanitize -j "$(nproc)"
+stage_done "sanitizer tests"
 
-if [[ -f tests/fuzz/CMakeLists.txt ]]; then
-  echo "== fuzzing the weld-log reader for ${fuzz_seconds} s"
-  CC=clang CXX=clang++ cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DGMAW_BUILD_FUZZERS=ON -DGMAW_BUILD_TESTS=OFF -DGMAW_BUILD_BENCHMARKS=OFF \
-    -DGMAW_BUILD_FIRMWARE=OFF >/dev/null
-  cmake --build build/fuzz -j "$jobs" --target fuzz_weld_log
-  "$root/tests/fuzz/run_fuzzer.sh" build/fuzz/tests/fuzz/fuzz_weld_log "$fuzz_seconds"
-fi
+echo "== fuzzing the weld-log reader for ${fuzz_seconds} s"
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz -j "$(nproc)"
+"$root/tests/fuzz/run_fuzzer.sh" build/fuzz/tests/fuzz/fuzz_weld_log "$fuzz_seconds"
+stage_done "fuzzing"
 
 echo "== all tests passed in $(( $(date +%s) - start )) s"

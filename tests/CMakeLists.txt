@@ -1,31 +1,83 @@
-# One test executable per *_test.cc; every one links the whole stack so that
-# a test can drive the pipeline from C++ as a user would.
+# One test executable per part: tests/PART/*_test.cc make gmaw_PART_tests,
+# linked against that part and what its tests drive. Helpers shared by the
+# suites are in tests/testing/. Every test is discovered by ctest and
+# labelled with its part; the parts whose suites run in seconds also carry
+# the label "quick" (ctest -L quick: the developer's inner loop).
 find_package(GTest REQUIRED)
 include(GoogleTest)
-file(GLOB GMAW_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-foreach(test_source ${GMAW_TESTS})
-  get_filename_component(test_name ${test_source} NAME_WE)
-  add_executable(${test_name} ${test_source})
-  target_link_libraries(${test_name} PRIVATE gmaw::codegen CLI11::CLI11 GTest::gtest_main GTest::gmock)
-  # The tools' option parsers (apps/*_cli.h) are tested without a process.
-  target_include_directories(${test_name} PRIVATE ${PROJECT_SOURCE_DIR}/apps)
-  target_compile_definitions(${test_name} PRIVATE
+
+# Through the precompiled header, GCC 12 also reports -Wstringop-overflow
+# and -Warray-bounds inside libstdc++ for `"literal" + std::string` (the
+# same false positive as GCC bug 105329, see cmake/GmawWarnings.cmake).
+function(gmaw_test_warnings target)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-stringop-overflow -Wno-array-bounds)
+  endif()
+endfunction()
+
+# gmaw_test_suite(PART [QUICK] LINK target... [FILTER gtest-filter])
+function(gmaw_test_suite part)
+  cmake_parse_arguments(SUITE "QUICK" "FILTER" "LINK" ${ARGN})
+  set(target gmaw_${part}_tests)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*_test.cc)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE ${SUITE_LINK} GTest::gtest_main GTest::gmock)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
     GMAW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GMAW_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gmaw_warnings(${test_name})
-  # The checks of the main job's outputs run after it (fixture below).
-  set(filter "")
-  if(test_name STREQUAL "pipeline_test")
-    set(filter TEST_FILTER "-PipelineOnTheSampleLog.*")
+  # The tests' own code needs no more than -O1 (the parts under test keep
+  # their build type's optimisation): at -O3 the assertions' and CLI11's
+  # inline code took a third more of the suites' compile time.
+  target_compile_options(${target} PRIVATE -O1)
+  # The heavy headers the tests include, compiled once for every suite.
+  if(NOT TARGET gmaw_test_pch)
+    add_library(gmaw_test_pch STATIC ${CMAKE_CURRENT_SOURCE_DIR}/testing/precompiled.cc)
+    target_link_libraries(gmaw_test_pch PRIVATE GTest::gtest GTest::gmock CLI11::CLI11
+                                                nlohmann_json::nlohmann_json Eigen3::Eigen)
+    target_compile_options(gmaw_test_pch PRIVATE -O1)
+    target_precompile_headers(gmaw_test_pch PRIVATE
+      <gtest/gtest.h> <gmock/gmock.h> <nlohmann/json.hpp> <CLI/CLI.hpp> <Eigen/Core>
+      <filesystem> <string> <vector>)
+    gmaw_warnings(gmaw_test_pch)
+    gmaw_test_warnings(gmaw_test_pch)
   endif()
-  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 ${filter}
-    PROPERTIES ENVIRONMENT "GMAW_BIN_DIR=${PROJECT_BINARY_DIR}/apps")
-endforeach()
+  target_precompile_headers(${target} REUSE_FROM gmaw_test_pch)
+  gmaw_warnings(${target})
+  gmaw_test_warnings(${target})
+  set(labels ${part})
+  if(SUITE_QUICK)
+    list(APPEND labels quick)
+  endif()
+  set(filter "")
+  if(SUITE_FILTER)
+    set(filter TEST_FILTER ${SUITE_FILTER})
+  endif()
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 ${filter}
+    PROPERTIES LABELS "${labels}" ENVIRONMENT "GMAW_BIN_DIR=${PROJECT_BINARY_DIR}/apps")
+endfunction()
+
+gmaw_test_suite(log QUICK LINK gmaw::log gmaw::sim)
+gmaw_test_suite(model QUICK LINK gmaw::model)
+gmaw_test_suite(sim QUICK LINK gmaw::sim)
+gmaw_test_suite(report QUICK LINK gmaw::report)
+gmaw_test_suite(controller QUICK LINK gmaw::controller)
+target_include_directories(gmaw_controller_tests PRIVATE ${PROJECT_SOURCE_DIR}/firmware_template/src)
+gmaw_test_suite(ident LINK gmaw::ident gmaw::sim)
+gmaw_test_suite(design LINK gmaw::design)
+gmaw_test_suite(codegen QUICK LINK gmaw::codegen)
+# The tools' option parsers (apps/*_cli.h) are tested without a process,
+# and the tools themselves as processes.
+gmaw_test_suite(tools LINK gmaw::pipeline CLI11::CLI11)
+target_include_directories(gmaw_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+# The checks of the main job's outputs run after it (fixture below).
+gmaw_test_suite(pipeline LINK gmaw::pipeline CLI11::CLI11 FILTER "-PipelineOnTheSampleLog.*")
+target_include_directories(gmaw_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 
 # The main job on the sample log, as a fixture for the checks of its
-# outputs (pipeline_test) and of its report in a real browser. It needs the
+# outputs (pipeline tests) and of its report in a real browser. It needs the
 # cross compiler, hence the label.
-if(TARGET gmaw-pipeline AND TARGET gmaw_firmware AND TARGET pipeline_test)
+if(TARGET gmaw-pipeline AND TARGET gmaw_firmware)
   set(GMAW_PIPELINE_SAMPLE_DIR ${CMAKE_CURRENT_BINARY_DIR}/pipeline-sample)
   add_test(NAME pipeline_sample_run
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_pipeline_sample.sh
@@ -44,9 +96,9 @@ if(TARGET gmaw-pipeline AND TARGET gmaw_firmware AND TARGET pipeline_test)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_and_run.sh ${PROJECT_BINARY_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/install-run)
   set_tests_properties(install_and_run PROPERTIES LABELS firmware TIMEOUT 600 RUN_SERIAL ON)
-  set_property(TARGET pipeline_test APPEND PROPERTY COMPILE_DEFINITIONS
+  set_property(TARGET gmaw_pipeline_tests APPEND PROPERTY COMPILE_DEFINITIONS
     GMAW_PIPELINE_SAMPLE_DIR="${GMAW_PIPELINE_SAMPLE_DIR}")
-  gtest_discover_tests(pipeline_test DISCOVERY_TIMEOUT 60 TEST_SUFFIX .sample
+  gtest_discover_tests(gmaw_pipeline_tests DISCOVERY_TIMEOUT 60 TEST_SUFFIX .sample
     TEST_FILTER "PipelineOnTheSampleLog.*"
-    PROPERTIES FIXTURES_REQUIRED pipeline_sample LABELS firmware)
+    PROPERTIES FIXTURES_REQUIRED pipeline_sample LABELS "pipeline;firmware")
 endif()

@@ -10,10 +10,10 @@
 
 #include "gmaw/controller/switched_current_controller.h"
 #include "gmaw/design/controller_config.h"
-#include "gmaw/ident/file_io.h"
-#include "gmaw/ident/json_file.h"
-#include "gmaw/ident/phase_segmentation.h"
-#include "gmaw/ident/switched_plant.h"
+#include "gmaw/core/file_io.h"
+#include "gmaw/core/json_file.h"
+#include "gmaw/log/phase_segmentation.h"
+#include "gmaw/model/switched_plant.h"
 
 namespace gmaw {
 namespace {

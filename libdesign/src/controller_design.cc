@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "gmaw/ident/number_text.h"
+#include "gmaw/core/number_text.h"
 
 namespace gmaw {
 namespace {

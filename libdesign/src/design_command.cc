@@ -4,9 +4,9 @@
 
 #include "gmaw/design/control_spec.h"
 #include "gmaw/design/design_report.h"
-#include "gmaw/ident/errors.h"
-#include "gmaw/ident/file_io.h"
-#include "gmaw/ident/json_file.h"
+#include "gmaw/core/errors.h"
+#include "gmaw/core/file_io.h"
+#include "gmaw/core/json_file.h"
 
 namespace gmaw {
 

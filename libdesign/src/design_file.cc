@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "gmaw/ident/file_io.h"
-#include "gmaw/ident/json_file.h"
+#include "gmaw/core/file_io.h"
+#include "gmaw/core/json_file.h"
 
 namespace gmaw {
 namespace {

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "gmaw/design/controller_design.h"
-#include "gmaw/ident/number_text.h"
+#include "gmaw/core/number_text.h"
 
 namespace gmaw {
 namespace {

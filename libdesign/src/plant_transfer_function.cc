@@ -1,6 +1,6 @@
 #include "gmaw/design/plant_transfer_function.h"
 
-#include "gmaw/ident/switched_plant.h"
+#include "gmaw/model/switched_plant.h"
 
 namespace gmaw {
 

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "gmaw/design/controller_config.h"
-#include "gmaw/ident/random.h"
+#include "gmaw/core/random.h"
 
 namespace gmaw {
 namespace {

@@ -1,5 +1,5 @@
 # The weld-log reader's libFuzzer target (clang only; the test command runs
-# it through run_fuzzer.sh for a bounded time). The reader's library gets
+# it through run_fuzzer.sh for a bounded time). The reader's parts (log, model, core) get
 # the fuzzer's coverage instrumentation and the sanitizers in this build,
 # so that what is fuzzed is the reader's own code, checked byte by byte.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -7,10 +7,12 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 set(GMAW_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-target_compile_options(gmaw_ident PRIVATE -fsanitize=fuzzer-no-link ${GMAW_FUZZ_FLAGS})
+foreach(part core model log)
+  target_compile_options(gmaw_${part} PRIVATE -fsanitize=fuzzer-no-link ${GMAW_FUZZ_FLAGS})
+endforeach()
 
 add_executable(fuzz_weld_log fuzz_weld_log.cc)
 target_compile_options(fuzz_weld_log PRIVATE -fsanitize=fuzzer ${GMAW_FUZZ_FLAGS})
 target_link_options(fuzz_weld_log PRIVATE -fsanitize=fuzzer ${GMAW_FUZZ_FLAGS})
-target_link_libraries(fuzz_weld_log PRIVATE gmaw::ident)
+target_link_libraries(fuzz_weld_log PRIVATE gmaw::log)
 gmaw_warnings(fuzz_weld_log)

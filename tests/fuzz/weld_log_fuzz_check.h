@@ -17,10 +17,10 @@
 #include <string_view>
 #include <vector>
 
-#include "gmaw/ident/errors.h"
-#include "gmaw/ident/phase_segmentation.h"
-#include "gmaw/ident/weld_log.h"
-#include "gmaw/ident/weld_metrics.h"
+#include "gmaw/core/errors.h"
+#include "gmaw/log/phase_segmentation.h"
+#include "gmaw/log/weld_log.h"
+#include "gmaw/log/weld_metrics.h"
 
 namespace gmaw::fuzz {
 

@@ -16,9 +16,9 @@
 #include <cmath>
 #include <cstdint>
 
-#include "gmaw/ident/circuit_model.h"
+#include "gmaw/model/circuit_model.h"
 #include "gmaw/ident/identification_sensitivity.h"
-#include "gmaw/ident/process_simulator.h"
+#include "gmaw/sim/process_simulator.h"
 
 namespace gmaw::testing {
 

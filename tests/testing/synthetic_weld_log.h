@@ -22,10 +22,10 @@
 #include <cstdlib>
 #include <vector>
 
-#include "gmaw/ident/circuit_model.h"
-#include "gmaw/ident/phase_segmentation.h"
-#include "gmaw/ident/random.h"
-#include "gmaw/ident/weld_log.h"
+#include "gmaw/model/circuit_model.h"
+#include "gmaw/log/phase_segmentation.h"
+#include "gmaw/core/random.h"
+#include "gmaw/log/weld_log.h"
 
 namespace gmaw::testing {
 

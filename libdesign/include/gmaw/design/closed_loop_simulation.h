@@ -69,12 +69,12 @@
 #include <nlohmann/json.hpp>
 
 #include "gmaw/design/controller_config.h"
-#include "gmaw/ident/acquisition.h"
-#include "gmaw/ident/circuit_model.h"
-#include "gmaw/ident/metal_transfer.h"
-#include "gmaw/ident/process_simulator.h"
-#include "gmaw/ident/weld_log.h"
-#include "gmaw/ident/weld_metrics.h"
+#include "gmaw/sim/acquisition.h"
+#include "gmaw/model/circuit_model.h"
+#include "gmaw/sim/metal_transfer.h"
+#include "gmaw/sim/process_simulator.h"
+#include "gmaw/log/weld_log.h"
+#include "gmaw/log/weld_metrics.h"
 
 namespace gmaw {
 

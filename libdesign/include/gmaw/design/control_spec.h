@@ -36,8 +36,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "gmaw/ident/circuit_model.h"
-#include "gmaw/ident/json_file.h"
+#include "gmaw/model/circuit_model.h"
+#include "gmaw/core/json_file.h"
 
 namespace gmaw {
 

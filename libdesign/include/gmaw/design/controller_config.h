@@ -32,7 +32,7 @@
 #include "gmaw/controller/controller_config.h"
 #include "gmaw/design/control_spec.h"
 #include "gmaw/design/pid_gains.h"
-#include "gmaw/ident/json_file.h"
+#include "gmaw/core/json_file.h"
 
 namespace gmaw {
 

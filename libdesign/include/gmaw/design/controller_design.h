@@ -48,7 +48,7 @@
 #include "gmaw/design/pid_design.h"
 #include "gmaw/design/pid_gains.h"
 #include "gmaw/design/robustness.h"
-#include "gmaw/ident/circuit_model.h"
+#include "gmaw/model/circuit_model.h"
 
 namespace gmaw {
 

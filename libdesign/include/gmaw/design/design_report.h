@@ -18,8 +18,8 @@
 #include "gmaw/design/controller_design.h"
 #include "gmaw/design/design_file.h"
 #include "gmaw/design/pid_design.h"
-#include "gmaw/ident/gnuplot_figure.h"
-#include "gmaw/ident/html_report.h"
+#include "gmaw/report/gnuplot_figure.h"
+#include "gmaw/report/html_report.h"
 
 namespace gmaw {
 

@@ -60,7 +60,7 @@
 #include "gmaw/design/settling_region.h"
 #include "gmaw/design/stability_margins.h"
 #include "gmaw/design/transfer_function.h"
-#include "gmaw/ident/circuit_model.h"
+#include "gmaw/model/circuit_model.h"
 
 namespace gmaw {
 

@@ -35,7 +35,7 @@
 // and -22 V at a re-ignition (it falls at about six times the ramp).
 
 #include "gmaw/design/control_spec.h"
-#include "gmaw/ident/circuit_model.h"
+#include "gmaw/model/circuit_model.h"
 
 namespace gmaw {
 

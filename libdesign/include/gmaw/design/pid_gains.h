@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "gmaw/ident/json_file.h"
+#include "gmaw/core/json_file.h"
 
 namespace gmaw {
 

@@ -19,7 +19,7 @@
 // with g = Gamma_E the column of Gamma that multiplies E_W.
 
 #include "gmaw/design/transfer_function.h"
-#include "gmaw/ident/circuit_model.h"
+#include "gmaw/model/circuit_model.h"
 
 namespace gmaw {
 

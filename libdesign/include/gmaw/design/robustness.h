@@ -32,7 +32,7 @@
 #include "gmaw/design/control_spec.h"
 #include "gmaw/design/loop_analysis.h"
 #include "gmaw/design/pid_gains.h"
-#include "gmaw/ident/circuit_model.h"
+#include "gmaw/model/circuit_model.h"
 
 namespace gmaw {
 

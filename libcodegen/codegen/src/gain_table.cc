@@ -1,0 +1,113 @@
+#include "gmaw/codegen/gain_table.h"
+
+#include <cstdio>
+
+#include "gmaw/core/json_file.h"
+
+namespace gmaw {
+namespace {
+
+constexpr char kDesignSchema[] = "gmaw-design/1";
+
+std::string Sha256At(const JsonNode& parent, std::string_view key) {
+  const JsonNode node = parent.At(key).At("sha256");
+  const std::string value = node.String();
+  bool hex = value.size() == 64;
+  for (const char c : value) hex = hex && ((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'));
+  if (!hex) node.Fail("expected 64 lower-case hexadecimal digits, found \"" + value + "\"");
+  return value;
+}
+
+std::string Decimal(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return text;
+}
+
+void PutFloat(TemplateValues& values, const std::string& name, float value) {
+  values[name] = ExactFloatLiteral(value);
+  values[name + "_decimal"] = Decimal(value);
+}
+
+void PutPhase(TemplateValues& values, const std::string& prefix,
+              const controller::PhaseControllerConfig& phase) {
+  PutFloat(values, prefix + "_Kp", phase.pid.Kp);
+  PutFloat(values, prefix + "_b_i", phase.pid.b_i);
+  PutFloat(values, prefix + "_a_d", phase.pid.a_d);
+  PutFloat(values, prefix + "_b_d", phase.pid.b_d);
+  PutFloat(values, prefix + "_ramp_A_per_sample", phase.ramp_A_per_sample);
+}
+
+float Duty(double e_w_V, const PowerStage& stage) {
+  return static_cast<float>(e_w_V / stage.full_duty_e_w_V);
+}
+
+}  // namespace
+
+GainTableSource ReadGainTableSource(const std::string& design_path) {
+  const JsonDocument document = JsonDocument::Load(design_path);
+  const JsonNode root = document.root();
+  root.RequireSchema(kDesignSchema);
+  GainTableSource source;
+  const JsonNode controller = root.At("controller");
+  source.controller = ControllerConfigFromJson(controller);
+  source.meets_spec = root.At("meets_spec").Boolean();
+  source.design_sha256 = document.sha256();
+  source.model_sha256 = Sha256At(root, "model");
+  source.spec_sha256 = Sha256At(root, "spec");
+  return source;
+}
+
+std::string GainTableRefusal(const GainTableSource& source, const PowerStage& stage) {
+  const std::uint32_t rate_Hz = source.controller.control_rate_Hz;
+  const std::uint64_t period_clocks = 2ull * rate_Hz;
+  if (rate_Hz == 0 || stage.pwm_timer_clock_Hz % period_clocks != 0 ||
+      stage.pwm_timer_clock_Hz / period_clocks > 0xFFFF) {
+    return "a control rate of " + std::to_string(rate_Hz) +
+           " Hz is not a whole centre-aligned PWM period of the " +
+           std::to_string(stage.pwm_timer_clock_Hz) + " Hz timer with a 16-bit ARR";
+  }
+  const double duty_min = source.controller.e_w_min_V / stage.full_duty_e_w_V;
+  const double duty_max = source.controller.e_w_max_V / stage.full_duty_e_w_V;
+  if (duty_min >= 0.0 && duty_max <= stage.max_duty) return {};
+  char message[200];
+  std::snprintf(message, sizeof message,
+                "the E_W limits [%g, %g] V need a duty in [%g, %g], outside the converter's "
+                "[0, %g] at %g V full duty",
+                static_cast<double>(source.controller.e_w_min_V),
+                static_cast<double>(source.controller.e_w_max_V), duty_min, duty_max,
+                stage.max_duty, stage.full_duty_e_w_V);
+  return message;
+}
+
+TemplateValues GainTableValues(const GainTableSource& source, const PowerStage& stage,
+                               const std::string& tool_version) {
+  const ControllerConfig& c = source.controller;
+  TemplateValues values;
+  values["tool_version"] = tool_version;
+  values["design_sha256"] = source.design_sha256;
+  values["model_sha256"] = source.model_sha256;
+  values["spec_sha256"] = source.spec_sha256;
+  values["meets_spec"] = source.meets_spec ? "true" : "false";
+  values["discretisation"] = controller::kDiscretisation;
+  values["control_rate_Hz"] = std::to_string(c.control_rate_Hz);
+  values["computation_delay_samples"] = std::to_string(c.computation_delay_samples);
+  PutFloat(values, "sample_time_s", c.sample_time_s);
+  PutFloat(values, "full_duty_e_w_V", static_cast<float>(stage.full_duty_e_w_V));
+  PutFloat(values, "duty_min", Duty(c.e_w_min_V, stage));
+  PutFloat(values, "duty_max", Duty(c.e_w_max_V, stage));
+  PutFloat(values, "e_w_min_V", c.e_w_min_V);
+  PutFloat(values, "e_w_max_V", c.e_w_max_V);
+  PutPhase(values, "short_circuit", c.short_circuit);
+  PutPhase(values, "arc", c.arc);
+  PutFloat(values, "arc_floor_current_A", c.arc_floor_current_A);
+  PutFloat(values, "u_arc_threshold_V", c.detector.u_arc_threshold_V);
+  PutFloat(values, "detector_gradient_a", c.detector.gradient_a);
+  PutFloat(values, "detector_gradient_b_per_s", c.detector.gradient_b_per_s);
+  PutFloat(values, "detector_short_circuit_gradient_A_per_s",
+           c.detector.short_circuit_gradient_A_per_s);
+  PutFloat(values, "detector_arc_gradient_A_per_s", c.detector.arc_gradient_A_per_s);
+  return values;
+}
+
+}  // namespace gmaw

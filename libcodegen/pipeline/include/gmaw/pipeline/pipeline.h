@@ -1,0 +1,81 @@
+#pragma once
+// The whole loop of a current-control engineer, as one library call: from
+// weld logs to a rebuilt firmware, with the evidence of every step in one
+// report.
+//
+//   1. measure    gmaw-metrics on the given logs (the process as recorded)
+//   2. identify   gmaw-ident: logs -> model.json
+//   3. design     gmaw-design: model.json + spec -> design.json
+//   4. codegen    gmaw-codegen: design.json -> generated/gain_table.hpp
+//   5. firmware   the firmware tree built with arm-none-eabi-gcc:
+//                 gmaw_fw.elf/.bin/.hex, map and size report
+//   6. simulate   the identified model in open loop at the logs' mean E_W and
+//                 in the switched closed loop under the new firmware table;
+//                 their metrics side by side (the paper's tables 7 and 9)
+//   7. report     report.html
+//
+// Every output is made in a staging folder inside the output folder and
+// moved into place only when all steps have succeeded; the firmware is
+// generated and built in a copy of the firmware tree, and the new header
+// is written into the user's tree last. A step that fails stops the run
+// with its own message and exit status and leaves every previous output,
+// and the firmware tree, as they were.
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "gmaw/model/circuit_model.h"
+#include "gmaw/log/weld_log.h"
+
+namespace gmaw {
+
+// Where the shipped data (data/) and the firmware template are: the
+// share/gmaw beside the running executable's bin/ (an installed tree,
+// whatever its prefix), else the install prefix the build was configured
+// with, else the source tree this build came from; GMAW_DATA_DIR overrides.
+std::string DefaultDataDir();
+
+struct PipelineOptions {
+  std::vector<std::string> log_paths;  // default: <data>/openloop-paper.csv
+  LogReadOptions log_options;          // --columns, --units
+  SourceParameters known;              // L and R_L of the source
+  std::string spec_path;               // default: <data>/spec-paper.json
+  std::string firmware_dir;            // default: DefaultFirmwareDir()
+  std::string output_dir = "out";
+  // The closed-loop verification: simulated seconds and seed.
+  double closed_loop_duration_s = 1.0;
+  std::uint64_t seed = 1;
+  // Go on to codegen and firmware with a design that misses its spec.
+  bool allow_miss = false;
+  bool quiet = false;
+
+  // Fills the defaults that depend on where the data are.
+  void ApplyDefaults();
+  // False, with the reason, for an empty output folder or non-positive
+  // durations.
+  bool IsValid(std::string* error) const;
+};
+
+struct PipelineStep {
+  std::string name;     // "identify", "design", ...
+  int exit_status = 0;  // INTERFACES.md: 0, 1, 2 or 3
+  std::string message;  // the step's own words
+  double elapsed_s = 0;
+};
+
+struct PipelineSummary {
+  std::vector<PipelineStep> steps;  // those that ran, the failed one last
+  std::vector<std::string> outputs; // files put in place
+  int exit_status = 0;
+  double elapsed_s = 0;
+  bool ok() const { return exit_status == 0; }
+};
+
+// Runs the steps in order, printing a line per step to `progress`.
+// Throws std::invalid_argument for options that are not IsValid; every
+// other failure is a failed step in the summary.
+PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress);
+
+}  // namespace gmaw

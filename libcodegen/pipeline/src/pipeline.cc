@@ -1,0 +1,286 @@
+#include "gmaw/pipeline/pipeline.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <numeric>
+#include <ostream>
+#include <sstream>
+#include <system_error>
+
+#include "gmaw/codegen/gain_table_codegen.h"
+#include "gmaw/design/closed_loop_simulation.h"
+#include "gmaw/design/control_spec.h"
+#include "gmaw/design/design_command.h"
+#include "gmaw/core/errors.h"
+#include "gmaw/core/file_io.h"
+#include "gmaw/core/json_file.h"
+#include "gmaw/ident/identification_run.h"
+#include "gmaw/sim/process_simulator.h"
+#include "gmaw/log/weld_metrics.h"
+#include "pipeline_report.h"
+#include "pipeline_steps.h"
+
+namespace gmaw {
+namespace fs = std::filesystem;
+using pipeline::PipelineRun;
+
+namespace {
+
+// <prefix>/share/gmaw of the running executable (<prefix>/bin/gmaw-...),
+// so that a tree installed with any --prefix finds its own data; empty when
+// the executable's path cannot be read.
+fs::path ShareDirBesideExecutable() {
+  std::error_code error;
+  const fs::path executable = fs::read_symlink("/proc/self/exe", error);
+  if (error) return {};
+  return executable.parent_path().parent_path() / "share" / "gmaw";
+}
+
+}  // namespace
+
+std::string DefaultDataDir() {
+  if (const char* dir = std::getenv("GMAW_DATA_DIR"); dir != nullptr && *dir != '\0') return dir;
+  for (const fs::path& share : {ShareDirBesideExecutable(), fs::path(GMAW_INSTALLED_DATA_DIR)}) {
+    if (!share.empty() && fs::exists(share / "data" / "spec-paper.json")) {
+      return (share / "data").string();
+    }
+  }
+  return (fs::path(GMAW_SOURCE_TREE_DIR) / "data").string();
+}
+
+void PipelineOptions::ApplyDefaults() {
+  const fs::path data = DefaultDataDir();
+  if (log_paths.empty()) log_paths.push_back((data / "openloop-paper.csv").string());
+  if (spec_path.empty()) spec_path = (data / "spec-paper.json").string();
+  if (firmware_dir.empty()) {
+    const fs::path installed = data.parent_path() / "firmware_template";
+    firmware_dir = fs::exists(installed / "templates") ? installed.string() : DefaultFirmwareDir();
+  }
+}
+
+bool PipelineOptions::IsValid(std::string* error) const {
+  std::string reason;
+  if (output_dir.empty()) reason = "no output folder given";
+  else if (!(closed_loop_duration_s > 0 && std::isfinite(closed_loop_duration_s)))
+    reason = "closed_loop_duration_s = " + std::to_string(closed_loop_duration_s) + " must be > 0";
+  else if (!(known.L_H > 0 && std::isfinite(known.L_H) && known.RL_ohm > 0 &&
+             std::isfinite(known.RL_ohm)))
+    reason = "the known L_H and RL_ohm must be finite and positive";
+  if (error != nullptr) *error = reason;
+  return reason.empty();
+}
+
+namespace {
+
+// The output folder's staging area: removed on every exit but the one
+// that promotes its files.
+class Staging {
+ public:
+  explicit Staging(const fs::path& output_dir) {
+    fs::create_directories(output_dir);
+    std::string pattern = (output_dir / ".staging-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) {
+      throw InputError(output_dir.string() + ": cannot create a staging folder");
+    }
+    path_ = pattern;
+  }
+  ~Staging() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  Staging(const Staging&) = delete;
+  Staging& operator=(const Staging&) = delete;
+  const fs::path& path() const { return path_; }
+  std::string File(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+double MeanSourceVoltage_V(const std::vector<WeldLog>& logs) {
+  double sum = 0;
+  std::size_t count = 0;
+  for (const WeldLog& log : logs) {
+    sum = std::accumulate(log.e_w_V.begin(), log.e_w_V.end(), sum);
+    count += log.e_w_V.size();
+  }
+  return count > 0 ? sum / static_cast<double>(count) : 0.0;
+}
+
+}  // namespace
+
+PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
+  options.ApplyDefaults();
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("pipeline options: " + error);
+  const auto start = std::chrono::steady_clock::now();
+  PipelineSummary summary;
+  const fs::path output_dir(options.output_dir);
+  Staging staging(output_dir);
+  PipelineRun run;
+  run.options = options;
+
+  const auto step = [&](const std::string& name, const std::function<std::string()>& body) {
+    PipelineStep result;
+    result.name = name;
+    const auto step_start = std::chrono::steady_clock::now();
+    try {
+      result.message = body();
+    } catch (const InputError& failure) {
+      result.exit_status = kExitBadInput;
+      result.message = failure.what();
+    } catch (const UnusableResult& failure) {
+      result.exit_status = kExitUnusableResult;
+      result.message = failure.what();
+    } catch (const std::exception& failure) {
+      result.exit_status = kExitFailure;
+      result.message = failure.what();
+    }
+    result.elapsed_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count();
+    if (!options.quiet || result.exit_status != 0) {
+      progress << "gmaw-pipeline: " << name << (result.exit_status == 0 ? "" : " FAILED")
+               << " (" << std::lround(result.elapsed_s * 1000) << " ms): " << result.message
+               << "\n";
+    }
+    summary.steps.push_back(result);
+    summary.exit_status = result.exit_status;
+    run.steps.push_back(result);
+    return result.exit_status == 0;
+  };
+
+  const bool done =
+      step("measure",
+           [&] {
+             LogReadOptions read = options.log_options;
+             read.require_source_voltage = true;
+             for (const std::string& path : options.log_paths) {
+               run.logs.push_back(ReadWeldLog(path, read));
+               run.measured.push_back(ComputeWeldMetrics(run.logs.back()));
+             }
+             std::ostringstream message;
+             message << run.logs.size() << " log(s), " << run.measured.front().cycles
+                     << " cycles in the first at " << run.logs.front().rate_Hz << " Hz";
+             return message.str();
+           }) &&
+      step("identify",
+           [&] {
+             IdentificationRequest request;
+             request.log_paths = options.log_paths;
+             request.known = options.known;
+             request.read = options.log_options;
+             request.model_path = staging.File("model.json");
+             run.identification = RunIdentification(request);
+             const CircuitModel& model = run.identification.identification.model;
+             std::ostringstream message;
+             message << "R1 " << model.short_circuit.R1_ohm << " ohm, R2 "
+                     << model.short_circuit.R2_ohm << " ohm, C " << model.short_circuit.C_F
+                     << " F; R_arc " << model.arc.R_arc_ohm << " ohm, E_ac " << model.arc.E_ac_V
+                     << " V -> model.json";
+             return message.str();
+           }) &&
+      step("design",
+           [&] {
+             DesignCommandOptions design;
+             design.model_path = staging.File("model.json");
+             design.spec_path = options.spec_path;
+             design.output_path = staging.File("design.json");
+             std::ostringstream out;
+             DesignCommandResult result = RunDesignCommand(design, out);
+             run.design = std::move(result.design);
+             run.design_sources = result.sources;
+             run.design_sources.model_path = "model.json";
+             if (!run.design->meets_spec && !options.allow_miss) {
+               throw UnusableResult("the design misses its spec: " + run.design->message);
+             }
+             return run.design->message + " -> design.json";
+           }) &&
+      step("codegen",
+           [&] {
+             run.staged_firmware = staging.File("firmware");
+             pipeline::CopyFirmwareTree(options.firmware_dir, run.staged_firmware);
+             CodegenOptions codegen;
+             codegen.design_path = staging.File("design.json");
+             codegen.firmware_dir = run.staged_firmware;
+             codegen.allow_miss = options.allow_miss;
+             const CodegenSummary result = GenerateGainTable(codegen);
+             if (!result.ok()) throw UnusableResult(result.message);
+             run.gain_table = ReadFile(result.header_path);
+             WriteFileAtomically(staging.File("gain_table.hpp"), run.gain_table);
+             return "generated/gain_table.hpp, " + std::to_string(run.gain_table.size()) +
+                    " bytes, sha256 " + Sha256Hex(run.gain_table).substr(0, 12);
+           }) &&
+      step("firmware",
+           [&] {
+             run.firmware = pipeline::BuildFirmware(run.staged_firmware,
+                                                    staging.File("firmware-build"),
+                                                    staging.path().string());
+             std::ostringstream message;
+             message << "gmaw_fw.elf: flash " << run.firmware.sizes["flash_bytes"]
+                     << " bytes, RAM " << run.firmware.sizes["ram_bytes"] << " bytes";
+             if (run.firmware.instructions_per_step_mean > 0) {
+               message << "; " << std::lround(run.firmware.instructions_per_step_mean)
+                       << " instructions per control step (at most "
+                       << std::lround(run.firmware.instructions_per_step_worst) << ")";
+             }
+             return message.str();
+           }) &&
+      step("simulate",
+           [&] {
+             const CircuitModel& model = run.identification.identification.model;
+             ProcessSimulationOptions open_loop;
+             open_loop.duration_s = options.closed_loop_duration_s;
+             open_loop.seed = options.seed;
+             open_loop.excitation.e_w_V = MeanSourceVoltage_V(run.logs);
+             run.open_loop = SimulateProcess(model, open_loop).log;
+             run.open_loop.path = "openloop-sim.csv";
+             WriteWeldLog(staging.File("openloop-sim.csv"), run.open_loop);
+             run.open_loop_metrics = ComputeWeldMetrics(run.open_loop);
+
+             ClosedLoopOptions closed_loop;
+             closed_loop.duration_s = options.closed_loop_duration_s;
+             closed_loop.seed = options.seed;
+             run.closed_loop = SimulateClosedLoop(model, run.design->controller, closed_loop);
+             run.closed_loop->log.path = "closedloop-sim.csv";
+             WriteWeldLog(staging.File("closedloop-sim.csv"), run.closed_loop->log);
+             run.closed_loop_metrics = run.closed_loop->results.metrics;
+             pipeline::WriteMetrics(staging.File("metrics.json"), run);
+             std::ostringstream message;
+             message << "closed loop dI/dt " << run.closed_loop_metrics.didt_sc_A_per_ms
+                     << " A/ms (short circuit), " << run.closed_loop_metrics.didt_arc_A_per_ms
+                     << " A/ms (arc) -> metrics.json";
+             return message.str();
+           }) &&
+      step("report", [&] {
+        pipeline::WriteReport(staging.File("report.html"), run);
+        return std::string("report.html");
+      });
+
+  if (done) {
+    // Everything is made: put it in place, then the new gain table into
+    // the user's firmware tree.
+    for (const auto& entry : fs::directory_iterator(staging.path())) {
+      if (!entry.is_regular_file() || entry.path().extension() == ".log") continue;
+      const fs::path target = output_dir / entry.path().filename();
+      fs::rename(entry.path(), target);
+      summary.outputs.push_back(target.string());
+    }
+    std::sort(summary.outputs.begin(), summary.outputs.end());
+    const std::string header = GainTableHeaderPath(options.firmware_dir);
+    std::string previous;
+    if (fs::exists(header)) previous = ReadFile(header);
+    if (previous != run.gain_table) WriteFileAtomically(header, run.gain_table);
+    summary.outputs.push_back(header);
+  }
+  summary.elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace gmaw

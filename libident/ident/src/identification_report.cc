@@ -1,0 +1,249 @@
+#include "gmaw/ident/identification_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "gmaw/ident/identification_segment.h"
+#include "gmaw/core/number_text.h"
+
+namespace gmaw {
+namespace {
+
+// Points per trace in the whole-log view: enough for every droplet's peak
+// (DecimateMinMax keeps each bucket's extremes) at a page's width.
+constexpr std::size_t kWholeLogPoints = 3000;
+// The zoom shows this many metal-transfer cycles, as the paper's figure.
+constexpr double kZoomCycles = 4.0;
+
+std::string Num(double value, const char* format = "%.4g") {
+  return std::isfinite(value) ? FormatDouble(format, value) : "n/a";
+}
+
+// The model's current and joint voltage over one log, each segment
+// simulated from its fitted initial current; NaN where no segment was fitted.
+struct SimulatedLog {
+  std::vector<double> current_A, voltage_V;
+};
+
+SimulatedLog Simulate(const IdentificationResult& result, const std::vector<WeldLog>& logs,
+                      std::size_t log_index, const IdentificationOptions& options) {
+  const ModelIdentification& id = result.identification;
+  const WeldLog& log = logs[log_index];
+  SimulatedLog simulated;
+  simulated.current_A.assign(log.size(), std::numeric_limits<double>::quiet_NaN());
+  simulated.voltage_V = simulated.current_A;
+  SegmentPrediction prediction;
+  for (const Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
+    const IdentificationData data = PrepareIdentificationData(logs, id.segments, phase, options);
+    const auto steps = DiscretiseSteps(id.model, phase, data.steps_s);
+    const std::vector<double>& initial = id.phase(phase).initial_currents_A;
+    for (std::size_t k = 0; k < data.segments.size() && k < initial.size(); ++k) {
+      const IdentificationSegment& segment = data.segments[k];
+      if (segment.log_index != log_index) continue;
+      PredictSegment(id.model, phase, steps, segment, initial[k], false, &prediction);
+      std::copy(prediction.current_A.begin(), prediction.current_A.end(),
+                simulated.current_A.begin() + static_cast<std::ptrdiff_t>(segment.begin));
+      std::copy(prediction.voltage_V.begin(), prediction.voltage_V.end(),
+                simulated.voltage_V.begin() + static_cast<std::ptrdiff_t>(segment.begin));
+    }
+  }
+  return simulated;
+}
+
+// (t, y) over [begin, end) with the NaN samples left out, times scaled.
+FigureSeries Series(const std::string& title, const std::vector<double>& t,
+                    const std::vector<double>& y, std::size_t begin, std::size_t end,
+                    double time_scale, const std::string& style, std::size_t max_points) {
+  std::vector<double> x_kept, y_kept;
+  for (std::size_t k = begin; k < end; ++k) {
+    if (std::isnan(y[k])) continue;
+    x_kept.push_back(t[k] * time_scale);
+    y_kept.push_back(y[k]);
+  }
+  FigureSeries series;
+  series.title = title;
+  series.style = style;
+  if (max_points > 0 && x_kept.size() > max_points) {
+    DecimateMinMax(x_kept, y_kept, max_points, &series.x, &series.y);
+  } else {
+    series.x = std::move(x_kept);
+    series.y = std::move(y_kept);
+  }
+  return series;
+}
+
+Figure Comparison(const WeldLog& log, const SimulatedLog& simulated, std::size_t begin,
+                  std::size_t end, double time_scale, const std::string& time_label,
+                  std::size_t max_points) {
+  Figure figure;
+  // Over a few cycles each sample shows as a dot under the model's line;
+  // over the whole log they are too many and are drawn as a trace.
+  const std::string measured = max_points > 0 ? "lines lw 1 lc rgb '#9e9e9e'"
+                                              : "points pt 7 ps 0.35 lc rgb '#757575'";
+  FigurePanel current{"weld current", time_label, "i_{w} (A)", {}, {}, {}, false, false, false, {}};
+  current.series.push_back(Series("measured", log.time_s, log.i_w_A, begin, end, time_scale,
+                                  measured, max_points));
+  current.series.push_back(Series("model", log.time_s, simulated.current_A, begin, end,
+                                  time_scale, "lines lw 1.5 lc rgb '#c62828'", max_points));
+  FigurePanel voltage{"joint voltage", time_label, "u_{arc} (V)", {}, {}, {}, false, false, false, {}};
+  voltage.series.push_back(Series("measured", log.time_s, log.u_arc_V, begin, end, time_scale,
+                                  measured, max_points));
+  voltage.series.push_back(Series("model", log.time_s, simulated.voltage_V, begin, end,
+                                  time_scale, "lines lw 1.5 lc rgb '#1565c0'", max_points));
+  figure.panels = {current, voltage};
+  return figure;
+}
+
+// A window of about kZoomCycles cycles starting at the short circuit
+// nearest the middle of the log.
+std::pair<std::size_t, std::size_t> ZoomWindow(const WeldLog& log,
+                                               const std::vector<PhaseSegment>& segments,
+                                               const ModelIdentification& id) {
+  const double cycle_s = id.short_circuit.fit.mean_segment_duration_s +
+                         id.arc.fit.mean_segment_duration_s;
+  const double middle_s = 0.5 * (log.time_s.front() + log.time_s.back());
+  std::size_t begin = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (const PhaseSegment& segment : segments) {
+    if (segment.phase != Phase::kShortCircuit) continue;
+    const double distance = std::abs(segment.start_s - middle_s);
+    if (distance < best) {
+      best = distance;
+      begin = segment.begin;
+    }
+  }
+  const double end_s = log.time_s[begin] + kZoomCycles * cycle_s;
+  std::size_t end = begin;
+  while (end < log.size() && log.time_s[end] < end_s) ++end;
+  return {begin, end};
+}
+
+void PhaseSection(HtmlReport& report, const PhaseIdentification& phase) {
+  report.AddHeading(phase.phase == Phase::kArc ? "Arc" : "Short circuit");
+  std::vector<std::vector<std::string>> rows;
+  for (const ParameterEstimate& e : phase.parameters) {
+    rows.push_back({e.name, Num(e.value, "%.6g"), Num(e.std_error, "%.3g"),
+                    Num(100.0 * e.relative_std_error, "%.3g"), Num(e.ci95_low, "%.6g"),
+                    Num(e.ci95_high, "%.6g")});
+  }
+  report.AddTable({"parameter", "estimate", "std error", "relative (%)", "95 % low", "95 % high"},
+                  rows, "Estimates with their standard errors and 95 % intervals");
+  std::vector<std::string> header = {""};
+  std::vector<std::vector<std::string>> correlation;
+  for (std::size_t a = 0; a < phase.parameters.size(); ++a) {
+    header.push_back(phase.parameters[a].name);
+    std::vector<std::string> row = {phase.parameters[a].name};
+    for (std::size_t b = 0; b < phase.parameters.size(); ++b) {
+      row.push_back(Num(phase.correlation(static_cast<Eigen::Index>(a),
+                                          static_cast<Eigen::Index>(b)), "%.3f"));
+    }
+    correlation.push_back(row);
+  }
+  report.AddTable(header, correlation, "Correlation of the estimates");
+  const FitStatistics& fit = phase.fit;
+  const IdentificationExclusions& ex = phase.exclusions;
+  report.AddTable(
+      {"quantity", "value"},
+      {{"segments", std::to_string(fit.segments)},
+       {"current samples in the criterion", std::to_string(fit.samples)},
+       {"MSE current (A^2)", Num(fit.mse_current_A2)},
+       {"MSE joint voltage (V^2)", Num(fit.mse_voltage_V2)},
+       {"NRMSE current (%)", Num(fit.nrmse_current_pct, "%.3g")},
+       {"noise variance, current (A^2)", Num(fit.noise_variance_current_A2)},
+       {"residual lags outside the 99 % band",
+        std::to_string(phase.residuals.autocorrelation_outside) + " of " +
+            std::to_string(phase.residuals.autocorrelation.size())},
+       {"left out: after / before switches",
+        std::to_string(ex.samples_after_switch) + " / " + std::to_string(ex.samples_before_switch)},
+       {"left out: ADC full scale (current / voltage)",
+        std::to_string(ex.samples_current_full_scale) + " / " +
+            std::to_string(ex.samples_voltage_full_scale)},
+       {"segments dropped (gap / too short)",
+        std::to_string(ex.segments_with_gap) + " / " + std::to_string(ex.segments_too_short)},
+       {"solver", std::string(TerminationName(phase.summary.termination)) + ", " +
+                      std::to_string(phase.summary.iterations) + " iterations: " +
+                      phase.summary.message}},
+      "Fit");
+  for (const std::string& warning : phase.warnings) report.AddWarning(warning);
+}
+
+FigurePanel Autocorrelation(const PhaseIdentification& phase) {
+  FigurePanel panel{std::string("residual autocorrelation, ") + PhaseName(phase.phase),
+                    "lag (samples)", "r(k)", {}, {}, {}, false, false, false, {}};
+  FigureSeries r{"r(k)", {}, phase.residuals.autocorrelation, "impulses lw 2 lc rgb '#6a1b9a'"};
+  for (std::size_t k = 0; k < r.y.size(); ++k) r.x.push_back(static_cast<double>(k + 1));
+  const double band = phase.residuals.band99;
+  const double last = static_cast<double>(r.y.size());
+  panel.series.push_back(r);
+  panel.series.push_back({"99 % band", {0.5, last + 0.5}, {band, band}, "lines dt 2 lc rgb '#555555'"});
+  panel.series.push_back({"", {0.5, last + 0.5}, {-band, -band}, "lines dt 2 lc rgb '#555555'"});
+  return panel;
+}
+
+}  // namespace
+
+HtmlReport IdentificationReport(const IdentificationResult& result,
+                                const std::vector<WeldLog>& logs,
+                                const IdentificationOptions& options) {
+  const ModelIdentification& id = result.identification;
+  HtmlReport report("gmaw-ident: the switched model identified from weld logs");
+  report.AddParagraph(
+      "Output-error identification of the paper's switched circuit (Problem 1): per "
+      "phase, the model simulated from E_W over every segment of every log, its "
+      "parameters and each segment's initial current fitted by Ceres, the uncertainty "
+      "from the Jacobian at the optimum with the noise variance from the residuals.");
+  std::vector<std::vector<std::string>> sources;
+  for (const IdentificationSource& s : id.sources) {
+    sources.push_back({s.path, std::to_string(s.samples), Num(s.rate_Hz / 1e3, "%.6g"),
+                       std::to_string(s.short_circuits), std::to_string(s.arcs)});
+  }
+  report.AddTable({"log", "samples", "rate (kHz)", "short circuits", "arcs"}, sources, "Logs");
+  report.AddParagraph("Known: L = " + Num(id.model.known.L_H * 1e6, "%.6g") + " uH, R_L = " +
+                      Num(id.model.known.RL_ohm, "%.6g") + " ohm. Both phases: MSE " +
+                      Num(id.mse_current_A2) + " A^2 (current), " + Num(id.mse_voltage_V2) +
+                      " V^2 (joint voltage); the paper reports 436.79 A^2 and 10.59 V^2 "
+                      "for its model on its experiment.");
+
+  if (!logs.empty() && logs.front().size() > 1) {
+    const WeldLog& log = logs.front();
+    const SimulatedLog simulated = Simulate(result, logs, 0, options);
+    report.AddHeading("Model against the log");
+    report.AddFigure(Comparison(log, simulated, 0, log.size(), 1.0, "time (s)", kWholeLogPoints),
+                     "The whole of " + log.path + ": measured (grey) and simulated from E_W");
+    const auto [begin, end] = ZoomWindow(log, id.segments.front(), id);
+    if (end > begin + 1) {
+      report.AddFigure(Comparison(log, simulated, begin, end, 1e3, "time (ms)", 0),
+                       "A few cycles: the paper's \"Switched model vs experimental data\"");
+      Figure residuals;
+      FigurePanel panel{"current residual, model - measured", "time (ms)", "(A)",
+                        {}, {}, {}, false, false, false, {}};
+      std::vector<double> e(log.size(), std::numeric_limits<double>::quiet_NaN());
+      for (std::size_t k = begin; k < end; ++k) e[k] = simulated.current_A[k] - log.i_w_A[k];
+      panel.series.push_back(Series("", log.time_s, e, begin, end, 1e3,
+                                    "points pt 7 ps 0.3 lc rgb '#37474f'", 0));
+      residuals.panels = {panel, Autocorrelation(id.short_circuit), Autocorrelation(id.arc)};
+      report.AddFigure(residuals,
+                       "Residuals over the same cycles (the samples next to each switch "
+                       "are not in the criterion), and their autocorrelation per phase");
+    }
+  }
+  PhaseSection(report, id.short_circuit);
+  PhaseSection(report, id.arc);
+  if (!result.validations.empty()) {
+    report.AddHeading("Validation on logs not fitted");
+    std::vector<std::vector<std::string>> rows;
+    for (const ModelValidation& v : result.validations) {
+      rows.push_back({v.source.path, Num(v.mse_current_A2), Num(v.mse_voltage_V2),
+                      Num(v.short_circuit.nrmse_current_pct, "%.3g"),
+                      Num(v.arc.nrmse_current_pct, "%.3g")});
+    }
+    report.AddTable({"log", "MSE current (A^2)", "MSE voltage (V^2)",
+                     "NRMSE short circuit (%)", "NRMSE arc (%)"},
+                    rows, "");
+  }
+  return report;
+}
+
+}  // namespace gmaw

@@ -1,0 +1,212 @@
+#include "gmaw/ident/identification_run.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+
+#include <openssl/evp.h>
+
+#include "gmaw/core/errors.h"
+#include "gmaw/core/file_io.h"
+#include "gmaw/ident/identification_report.h"
+#include "gmaw/core/json_file.h"
+#include "gmaw/ident/model_file.h"
+#include "gmaw/core/number_text.h"
+
+namespace gmaw {
+namespace {
+
+// The paper's table Id_results: the model's MSE over its experiment.
+constexpr double kPaperMseCurrent_A2 = 436.79;
+constexpr double kPaperMseVoltage_V2 = 10.59;
+
+// The digest of a file, hashed in pieces as it is read: file_io's
+// Sha256OfFile first copies the whole file through a growing stream
+// buffer, ten times the cost of the hash on a 100 kHz log.
+std::string FileSha256(const std::string& path) {
+  constexpr std::size_t kChunk = 1 << 18;
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (file == nullptr) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  EVP_MD_CTX* context = EVP_MD_CTX_new();
+  bool ok = context != nullptr && EVP_DigestInit_ex(context, EVP_sha256(), nullptr) == 1;
+  std::vector<unsigned char> buffer(kChunk);
+  while (ok) {
+    const std::size_t got = std::fread(buffer.data(), 1, buffer.size(), file);
+    if (got > 0) ok = EVP_DigestUpdate(context, buffer.data(), got) == 1;
+    if (got < buffer.size()) break;
+  }
+  ok = ok && std::ferror(file) == 0;
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  ok = ok && EVP_DigestFinal_ex(context, digest, &length) == 1;
+  EVP_MD_CTX_free(context);
+  std::fclose(file);
+  if (!ok) throw InputError(path + ": cannot read");
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string hex;
+  for (unsigned int k = 0; k < length; ++k) {
+    hex.push_back(kHex[digest[k] >> 4]);
+    hex.push_back(kHex[digest[k] & 0xF]);
+  }
+  return hex;
+}
+
+std::vector<WeldLog> ReadLogs(const std::vector<std::string>& paths,
+                              const LogReadOptions& read) {
+  std::vector<WeldLog> logs;
+  logs.reserve(paths.size());
+  for (const std::string& path : paths) logs.push_back(ReadWeldLog(path, read));
+  return logs;
+}
+
+void FitLine(std::ostringstream& out, const FitStatistics& fit) {
+  out << "  fit: MSE " << FormatDouble("%.4g", fit.mse_current_A2) << " A^2 (current), "
+      << FormatDouble("%.4g", fit.mse_voltage_V2) << " V^2 (joint voltage); NRMSE "
+      << FormatDouble("%.3g", fit.nrmse_current_pct) << " %; " << fit.segments
+      << " segments, " << fit.samples << " samples\n";
+}
+
+}  // namespace
+
+SourceParameters ParseKnownValues(std::string_view text) {
+  SourceParameters known;
+  bool have_L = false, have_RL = false;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string item(text.substr(start, comma - start));
+    start = comma + 1;
+    if (item.empty()) continue;
+    const std::size_t equals = item.find('=');
+    if (equals == std::string::npos) {
+      throw InputError("--known: '" + item + "' is not KEY=VALUE (L_H=1.8e-4,RL_ohm=0.016)");
+    }
+    const std::string key = item.substr(0, equals);
+    const std::string value_text = item.substr(equals + 1);
+    double value = 0;
+    std::size_t used = 0;
+    try {
+      value = std::stod(value_text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != value_text.size()) {
+      throw InputError("--known: " + key + " = '" + value_text + "' is not a number");
+    }
+    if (!(std::isfinite(value) && value > 0)) {
+      throw InputError("--known: " + key + " = " + value_text +
+                       " must be finite and positive (it is a physical inductance or "
+                       "resistance of the source)");
+    }
+    bool* seen = key == "L_H" ? &have_L : key == "RL_ohm" ? &have_RL : nullptr;
+    if (seen == nullptr) {
+      throw InputError("--known: unknown key '" + key + "' (expected L_H and RL_ohm)");
+    }
+    if (*seen) throw InputError("--known: " + key + " is given twice");
+    *seen = true;
+    (key == "L_H" ? known.L_H : known.RL_ohm) = value;
+  }
+  if (!have_L || !have_RL) {
+    throw InputError(std::string("--known: ") + (have_L ? "RL_ohm" : "L_H") +
+                     " is missing (the source's L_H and RL_ohm are known a priori: "
+                     "--known L_H=1.8e-4,RL_ohm=0.016)");
+  }
+  return known;
+}
+
+IdentificationResult RunIdentification(const IdentificationRequest& request) {
+  CircuitModel check;
+  check.known = request.known;
+  try {
+    ValidateCircuitModel(check);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(std::string("known values: ") + error.what());
+  }
+  LogReadOptions read = request.read;
+  read.require_source_voltage = true;
+  read.require_current = true;
+  read.require_joint_voltage = true;
+  const std::vector<WeldLog> logs = ReadLogs(request.log_paths, read);
+
+  IdentificationResult result;
+  result.identification = IdentifyModel(logs, request.known, request.options);
+  if (!result.identification.IsUsable()) {
+    throw UnusableResult(result.identification.UnusableReason());
+  }
+  for (const std::string& path : request.validate_paths) {
+    const WeldLog log = ReadWeldLog(path, read);
+    result.validations.push_back(
+        ValidateModel(result.identification.model, log, request.options));
+  }
+
+  // Everything is made before anything is written.
+  std::vector<std::string> sha256, validation_sha256;
+  for (const std::string& path : request.log_paths) sha256.push_back(FileSha256(path));
+  for (const std::string& path : request.validate_paths) {
+    validation_sha256.push_back(FileSha256(path));
+  }
+  const std::string model_text =
+      DumpJson(ModelFileJson(result.identification, request.options, sha256,
+                             result.validations, validation_sha256));
+  std::string report_text;
+  if (!request.report_path.empty()) {
+    report_text = IdentificationReport(result, logs, request.options).Render();
+  }
+  WriteFileAtomically(request.model_path, model_text);
+  if (!request.report_path.empty()) WriteFileAtomically(request.report_path, report_text);
+  return result;
+}
+
+std::string IdentificationSummaryText(const IdentificationResult& result) {
+  const ModelIdentification& id = result.identification;
+  std::ostringstream out;
+  for (const IdentificationSource& source : id.sources) {
+    out << source.path << ": " << source.samples << " samples at "
+        << FormatDouble("%.6g", source.rate_Hz / 1e3) << " kHz, " << source.short_circuits
+        << " short circuits, " << source.arcs << " arcs\n";
+  }
+  for (const PhaseIdentification* phase : {&id.short_circuit, &id.arc}) {
+    const IdentificationExclusions& ex = phase->exclusions;
+    out << PhaseName(phase->phase) << " (" << phase->summary.iterations
+        << " iterations; left out: " << ex.samples_after_switch << " samples after and "
+        << ex.samples_before_switch << " before the switches, "
+        << ex.samples_current_full_scale + ex.samples_voltage_full_scale
+        << " at ADC full scale, " << ex.segments_with_gap + ex.segments_too_short
+        << " segments)\n";
+    for (const ParameterEstimate& e : phase->parameters) {
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "  %-10s %-12.6g +/- %-10.3g (%5.2g %%)  95 %%: [%.6g, %.6g]\n",
+                    e.name.c_str(), e.value, e.std_error, 100.0 * e.relative_std_error,
+                    e.ci95_low, e.ci95_high);
+      out << line;
+    }
+    FitLine(out, phase->fit);
+    const ResidualCorrelation& rc = phase->residuals;
+    out << "  residuals: " << (rc.white ? "white" : "NOT white") << " ("
+        << rc.autocorrelation_outside << " of " << rc.autocorrelation.size()
+        << " lags outside the 99 % band)";
+    if (rc.input_constant) {
+      out << "; E_W constant, no cross-correlation\n";
+    } else {
+      out << "; " << rc.input_cross_correlation_outside << " of "
+          << rc.input_cross_correlation.size() << " lags correlated with E_W\n";
+    }
+    for (const std::string& warning : phase->warnings) out << "  warning: " << warning << "\n";
+  }
+  out << "both phases: MSE " << FormatDouble("%.4g", id.mse_current_A2) << " A^2 and "
+      << FormatDouble("%.4g", id.mse_voltage_V2) << " V^2 (the paper's model on its data: "
+      << kPaperMseCurrent_A2 << " A^2 and " << kPaperMseVoltage_V2 << " V^2)\n";
+  for (const ModelValidation& v : result.validations) {
+    out << "validation on " << v.source.path << ": MSE "
+        << FormatDouble("%.4g", v.mse_current_A2) << " A^2 and "
+        << FormatDouble("%.4g", v.mse_voltage_V2) << " V^2 (short circuit NRMSE "
+        << FormatDouble("%.3g", v.short_circuit.nrmse_current_pct) << " %, arc "
+        << FormatDouble("%.3g", v.arc.nrmse_current_pct) << " %)\n";
+  }
+  return out.str();
+}
+
+}  // namespace gmaw

@@ -1,0 +1,191 @@
+#include "gmaw/ident/model_file.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "gmaw/core/file_io.h"
+#include "gmaw/ident/identification_sensitivity.h"
+#include "gmaw/core/json_file.h"
+
+namespace gmaw {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// JSON has no NaN: an undetermined value is null.
+Json Number(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+
+Json Numbers(const std::vector<double>& values) {
+  Json array = Json::array();
+  for (const double value : values) array.push_back(Number(value));
+  return array;
+}
+
+const char* CriterionName(FitOutputs outputs) {
+  return outputs == FitOutputs::kCurrent ? "current" : "current+voltage";
+}
+const char* LossName(ResidualLoss loss) {
+  return loss == ResidualLoss::kSquared ? "squared" : "huber";
+}
+const char* InitialCurrentName(InitialCurrent initial) {
+  return initial == InitialCurrent::kEstimated ? "estimated" : "measured";
+}
+
+Json FitJson(const FitStatistics& fit) {
+  Json json;
+  json["mse_current_A2"] = Number(fit.mse_current_A2);
+  json["mse_voltage_V2"] = Number(fit.mse_voltage_V2);
+  json["nrmse_current_pct"] = Number(fit.nrmse_current_pct);
+  json["fit_current_pct"] = Number(fit.fit_current_pct);
+  json["noise_variance_current_A2"] = Number(fit.noise_variance_current_A2);
+  json["noise_variance_voltage_V2"] = Number(fit.noise_variance_voltage_V2);
+  json["segments"] = fit.segments;
+  json["samples"] = fit.samples;
+  json["voltage_samples"] = fit.voltage_samples;
+  json["mean_segment_duration_s"] = Number(fit.mean_segment_duration_s);
+  json["current_range_A"] = Json::array({Number(fit.current_min_A), Number(fit.current_max_A)});
+  json["current_mean_A"] = Number(fit.current_mean_A);
+  return json;
+}
+
+Json ThetaJson(Phase phase, const std::array<double, kMaxPhaseParameters>& theta) {
+  Json json;
+  for (int j = 0; j < PhaseParameterCount(phase); ++j) {
+    json[PhaseParameterName(phase, j)] = Number(theta[j]);
+  }
+  return json;
+}
+
+Json PhaseJson(const PhaseIdentification& phase) {
+  Json json;
+  Json parameters, std_error, relative, ci95;
+  Json names = Json::array();
+  for (const ParameterEstimate& estimate : phase.parameters) {
+    parameters[estimate.name] = Number(estimate.value);
+    std_error[estimate.name] = Number(estimate.std_error);
+    relative[estimate.name] = Number(estimate.relative_std_error);
+    ci95[estimate.name] = Json::array({Number(estimate.ci95_low), Number(estimate.ci95_high)});
+    names.push_back(estimate.name);
+  }
+  json["parameters"] = parameters;
+  json["std_error"] = std_error;
+  json["relative_std_error"] = relative;
+  json["ci95"] = ci95;
+  Json matrix = Json::array();
+  for (Eigen::Index a = 0; a < phase.correlation.rows(); ++a) {
+    Json row = Json::array();
+    for (Eigen::Index b = 0; b < phase.correlation.cols(); ++b) {
+      row.push_back(Number(phase.correlation(a, b)));
+    }
+    matrix.push_back(row);
+  }
+  json["correlation"] = {{"parameters", names}, {"matrix", matrix}};
+  json["fit"] = FitJson(phase.fit);
+
+  const ResidualCorrelation& rc = phase.residuals;
+  Json residuals;
+  residuals["autocorrelation"] = Numbers(rc.autocorrelation);
+  residuals["band99"] = Number(rc.band99);
+  residuals["autocorrelation_outside"] = rc.autocorrelation_outside;
+  residuals["white"] = rc.white;
+  residuals["input_constant"] = rc.input_constant;
+  residuals["input_cross_correlation"] =
+      rc.input_constant ? Json(nullptr) : Numbers(rc.input_cross_correlation);
+  residuals["input_cross_correlation_outside"] = rc.input_cross_correlation_outside;
+  json["residuals"] = residuals;
+
+  const IdentificationExclusions& ex = phase.exclusions;
+  json["excluded"] = {{"samples_after_switch", ex.samples_after_switch},
+                      {"samples_before_switch", ex.samples_before_switch},
+                      {"samples_current_full_scale", ex.samples_current_full_scale},
+                      {"samples_voltage_full_scale", ex.samples_voltage_full_scale},
+                      {"segments_with_gap", ex.segments_with_gap},
+                      {"segments_too_short", ex.segments_too_short}};
+
+  const PhaseIdentificationSummary& s = phase.summary;
+  Json solver;
+  solver["termination"] = TerminationName(s.termination);
+  solver["message"] = s.message;
+  solver["iterations"] = s.iterations;
+  solver["initial_cost"] = Number(s.initial_cost);
+  solver["final_cost"] = Number(s.final_cost);
+  solver["start"] = ThetaJson(phase.phase, s.equation_error_start);
+  solver["global_start"] = s.global_search ? ThetaJson(phase.phase, s.global_start) : Json(nullptr);
+  json["solver"] = solver;
+  json["warnings"] = phase.warnings;
+  return json;
+}
+
+Json SourceJson(const IdentificationSource& source, const std::string& sha256) {
+  return {{"path", source.path},
+          {"sha256", sha256},
+          {"samples", source.samples},
+          {"rate_Hz", Number(source.rate_Hz)},
+          {"short_circuits", source.short_circuits},
+          {"arcs", source.arcs}};
+}
+
+}  // namespace
+
+nlohmann::ordered_json ModelFileJson(const ModelIdentification& result,
+                                     const IdentificationOptions& options,
+                                     const std::vector<std::string>& sha256,
+                                     const std::vector<ModelValidation>& validations,
+                                     const std::vector<std::string>& validation_sha256) {
+  if (sha256.size() != result.sources.size() ||
+      validation_sha256.size() != validations.size()) {
+    throw std::invalid_argument("ModelFileJson: " + std::to_string(sha256.size()) +
+                                " digests for " + std::to_string(result.sources.size()) +
+                                " sources, " + std::to_string(validation_sha256.size()) +
+                                " for " + std::to_string(validations.size()) +
+                                " validation logs");
+  }
+  Json json;
+  json["schema"] = "gmaw-model/1";
+  json["known"] = {{"L_H", result.model.known.L_H}, {"RL_ohm", result.model.known.RL_ohm}};
+  json["short_circuit"] = PhaseJson(result.short_circuit);
+  json["arc"] = PhaseJson(result.arc);
+  json["fit"] = {{"mse_current_A2", Number(result.mse_current_A2)},
+                 {"mse_voltage_V2", Number(result.mse_voltage_V2)}};
+  const SegmentationOptions& seg = options.segmentation;
+  json["identification"] = {{"criterion", CriterionName(options.outputs)},
+                            {"loss", LossName(options.loss)},
+                            {"initial_current", InitialCurrentName(options.initial_current)},
+                            {"global_search", options.global_search},
+                            {"threshold_V", seg.threshold_V},
+                            {"hysteresis_V", seg.hysteresis_V},
+                            {"exclude_after_switch_s", options.exclude_after_switch_s},
+                            {"exclude_before_switch_s", options.exclude_before_switch_s}};
+  Json sources = Json::array();
+  for (std::size_t k = 0; k < result.sources.size(); ++k) {
+    sources.push_back(SourceJson(result.sources[k], sha256[k]));
+  }
+  json["sources"] = sources;
+  Json validation = Json::array();
+  for (std::size_t k = 0; k < validations.size(); ++k) {
+    Json entry = SourceJson(validations[k].source, validation_sha256[k]);
+    entry["short_circuit"] = FitJson(validations[k].short_circuit);
+    entry["arc"] = FitJson(validations[k].arc);
+    entry["mse_current_A2"] = Number(validations[k].mse_current_A2);
+    entry["mse_voltage_V2"] = Number(validations[k].mse_voltage_V2);
+    validation.push_back(entry);
+  }
+  json["validation"] = validation;
+  return json;
+}
+
+void WriteModelFile(const std::string& path, const ModelIdentification& result,
+                    const IdentificationOptions& options,
+                    const std::vector<ModelValidation>& validations) {
+  std::vector<std::string> sha256, validation_sha256;
+  for (const IdentificationSource& source : result.sources) {
+    sha256.push_back(Sha256OfFile(source.path));
+  }
+  for (const ModelValidation& validation : validations) {
+    validation_sha256.push_back(Sha256OfFile(validation.source.path));
+  }
+  WriteFileAtomically(path, DumpJson(ModelFileJson(result, options, sha256,
+                                                   validations, validation_sha256)));
+}
+
+}  // namespace gmaw

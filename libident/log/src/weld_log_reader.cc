@@ -1,0 +1,897 @@
+// The weld-log reader: one pass over the bytes (streamed from the file),
+// numbers parsed in place straight into the column vectors, so no field is
+// ever copied into a string.
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <fast_float/fast_float.h>
+
+#include "gmaw/core/errors.h"
+#include "gmaw/log/weld_log.h"
+
+namespace gmaw {
+namespace {
+
+constexpr std::size_t kSignalCount = 4;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// A step longer than this many median steps is a gap in the sampling.
+constexpr double kGapFactor = 1.5;
+
+struct SignalInfo {
+  LogSignal signal;
+  const char* flag_key;  // as --columns and --units spell it
+  const char* base;      // the default column name before its unit suffix
+  const char* person;    // for messages
+  const char* si_unit;
+};
+
+constexpr std::array<SignalInfo, kSignalCount> kSignals = {{
+    {LogSignal::kTime, "time", "t", "time", "s"},
+    {LogSignal::kSourceVoltage, "ew", "e_w", "source voltage", "V"},
+    {LogSignal::kCurrent, "iw", "i_w", "weld current", "A"},
+    {LogSignal::kJointVoltage, "uarc", "u_arc", "arc voltage", "V"},
+}};
+
+struct UnitInfo {
+  const char* name;
+  const char* si_unit;
+  double factor;
+};
+
+// The units a column may be in (case-insensitive, so no milli-ampere, whose
+// "ma" would read as mega-ampere).
+constexpr std::array<UnitInfo, 7> kUnits = {{
+    {"s", "s", 1.0},
+    {"ms", "s", 1e-3},
+    {"us", "s", 1e-6},
+    {"A", "A", 1.0},
+    {"kA", "A", 1e3},
+    {"V", "V", 1.0},
+    {"kV", "V", 1e3},
+}};
+
+char LowerAscii(char c) {
+  return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
+}
+
+bool EqualsIgnoreCase(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (LowerAscii(a[k]) != LowerAscii(b[k])) return false;
+  }
+  return true;
+}
+
+std::string_view Trim(std::string_view s) {
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  while (!s.empty() && blank(s.front())) s.remove_prefix(1);
+  while (!s.empty() && blank(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+// A header name without the quotes a spreadsheet may put around it.
+std::string_view HeaderName(std::string_view field) {
+  field = Trim(field);
+  if (field.size() >= 2 && field.front() == '"' && field.back() == '"') {
+    field = Trim(field.substr(1, field.size() - 2));
+  }
+  return field;
+}
+
+// The text of a field for a message: printable, and not too long.
+std::string Shown(std::string_view text) {
+  constexpr std::size_t kMaxShown = 24;
+  std::string shown;
+  for (char c : text.substr(0, kMaxShown)) {
+    shown += (c >= 0x20 && c < 0x7f) ? c : '?';
+  }
+  if (text.size() > kMaxShown) shown += "...";
+  return shown;
+}
+
+std::string ShortestText(double value) {
+  std::array<char, 32> buffer{};
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  return std::string(buffer.data(), result.ptr);
+}
+
+const UnitInfo* FindUnit(std::string_view name, std::string_view si_unit) {
+  for (const UnitInfo& unit : kUnits) {
+    if (unit.si_unit == si_unit && EqualsIgnoreCase(unit.name, name)) return &unit;
+  }
+  return nullptr;
+}
+
+// The unit a column name carries: "t_ms", "Time [ms]", "Time (ms)".
+std::optional<double> UnitFactorOfName(std::string_view name,
+                                       std::string_view si_unit) {
+  std::string_view suffix;
+  if (!name.empty() && (name.back() == ']' || name.back() == ')')) {
+    const char open = name.back() == ']' ? '[' : '(';
+    const std::size_t at = name.rfind(open);
+    if (at == std::string_view::npos) return std::nullopt;
+    suffix = Trim(name.substr(at + 1, name.size() - at - 2));
+  } else {
+    const std::size_t at = name.find_last_of("_ ");
+    if (at == std::string_view::npos) return std::nullopt;
+    suffix = name.substr(at + 1);
+  }
+  const UnitInfo* unit = FindUnit(suffix, si_unit);
+  if (unit == nullptr) return std::nullopt;
+  return unit->factor;
+}
+
+const SignalInfo* FindSignalByKey(std::string_view key) {
+  for (const SignalInfo& info : kSignals) {
+    if (EqualsIgnoreCase(info.flag_key, key) || EqualsIgnoreCase(info.base, key)) {
+      return &info;
+    }
+  }
+  return nullptr;
+}
+
+// Calls `item(key, value, whole_item)` for each "key=value" of a flag.
+template <typename Item>
+void ForEachFlagItem(std::string_view flag_name, std::string_view flag,
+                     const Item& item) {
+  std::size_t start = 0;
+  while (start <= flag.size()) {
+    std::size_t comma = flag.find(',', start);
+    if (comma == std::string_view::npos) comma = flag.size();
+    const std::string_view whole = flag.substr(start, comma - start);
+    const std::size_t equals = whole.find('=');
+    if (equals == std::string_view::npos || Trim(whole.substr(0, equals)).empty() ||
+        Trim(whole.substr(equals + 1)).empty()) {
+      throw InputError(std::string(flag_name) + ": '" + std::string(whole) +
+                       "' is not of the form signal=value (in '" +
+                       std::string(flag) + "')");
+    }
+    item(Trim(whole.substr(0, equals)), Trim(whole.substr(equals + 1)), whole);
+    start = comma + 1;
+  }
+}
+
+const SignalInfo& SignalOfFlagItem(std::string_view flag_name,
+                                   std::string_view key, std::string_view whole) {
+  const SignalInfo* info = FindSignalByKey(key);
+  if (info == nullptr) {
+    throw InputError(std::string(flag_name) + ": unknown signal '" +
+                     std::string(key) + "' in '" + std::string(whole) +
+                     "' (expected time, ew, iw or uarc)");
+  }
+  return *info;
+}
+
+// Clinger's fast path, for the numbers logs are made of (a few digits, a
+// point, maybe an exponent): with the digits as an integer m < 2^53 and a
+// power of ten 10^k with |k| <= 22, both are exact doubles and one IEEE
+// multiplication or division rounds m 10^k correctly, so the result is
+// the same double fast_float gives. Returns the end of the number, or
+// nullptr for anything else (more digits, no digit, a bare exponent
+// mark), which fast_float then reads.
+const char* ParseShortDecimal(const char* p, const char* end, char point, double* value) {
+  static constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                            1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                            1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  constexpr int kMaxDigits = 15;  // 10^15 < 2^53: m is exact
+  const bool negative = p < end && *p == '-';
+  if (negative) ++p;
+  std::uint64_t mantissa = 0;
+  int digits = 0;
+  int fraction_digits = 0;
+  const auto is_digit = [](char c) { return static_cast<unsigned char>(c - '0') < 10; };
+  while (p < end && is_digit(*p)) {
+    mantissa = 10 * mantissa + static_cast<std::uint64_t>(*p - '0');
+    ++digits;
+    ++p;
+  }
+  if (p < end && *p == point) {
+    ++p;
+    while (p < end && is_digit(*p)) {
+      mantissa = 10 * mantissa + static_cast<std::uint64_t>(*p - '0');
+      ++digits;
+      ++fraction_digits;
+      ++p;
+    }
+  }
+  if (digits == 0 || digits > kMaxDigits) return nullptr;
+  int exponent = 0;
+  if (p < end && (*p == 'e' || *p == 'E')) {
+    const char* q = p + 1;
+    const bool negative_exponent = q < end && *q == '-';
+    if (q < end && (*q == '-' || *q == '+')) ++q;
+    if (!(q < end && is_digit(*q))) return nullptr;
+    while (q < end && is_digit(*q)) {
+      if (exponent > 1000) return nullptr;
+      exponent = 10 * exponent + (*q - '0');
+      ++q;
+    }
+    if (negative_exponent) exponent = -exponent;
+    p = q;
+  }
+  const int power = exponent - fraction_digits;
+  if (power < -22 || power > 22) return nullptr;
+  const double m = static_cast<double>(mantissa);
+  const double magnitude = power < 0 ? m / kPowersOfTen[-power] : m * kPowersOfTen[power];
+  *value = negative ? -magnitude : magnitude;
+  return p;
+}
+
+// The median of the steps t[k+1] - t[k] (the one at rank n/2 of the n
+// steps sorted), exactly but without sorting them all: a subsample's
+// median (the pivot) and its neighbours 64 places either side bracket it;
+// one pass counts the steps below the bracket and equal to the pivot (a
+// regular clock gives few distinct steps, each many times) and keeps the
+// few others inside it, among which the median is then selected. If the
+// bracket misses, all steps are selected among.
+double MedianStep_s(const std::vector<double>& t) {
+  const std::size_t n = t.size() - 1;
+  const std::size_t rank = n / 2;
+  const auto step = [&t](std::size_t k) { return t[k + 1] - t[k]; };
+  const auto select = [](std::vector<double>& x, std::size_t at) {
+    std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(at), x.end());
+    return x[at];
+  };
+  constexpr std::size_t kSubsample = 4096;
+  constexpr std::size_t kBracket = 64;
+  if (n > 4 * kSubsample) {
+    std::vector<double> subsample;
+    for (std::size_t j = 0; j < kSubsample; ++j) subsample.push_back(step(j * n / kSubsample));
+    std::sort(subsample.begin(), subsample.end());
+    const double pivot = subsample[kSubsample / 2];
+    const double low = subsample[kSubsample / 2 - kBracket];
+    const double high = subsample[kSubsample / 2 + kBracket];
+    std::size_t below = 0, at_pivot = 0, inside_below_pivot = 0;
+    std::vector<double> inside;  // in [low, high], not the pivot
+    for (std::size_t k = 0; k < n; ++k) {
+      const double s = step(k);
+      if (s < low) {
+        ++below;
+      } else if (s == pivot) {
+        ++at_pivot;
+      } else if (s <= high) {
+        inside.push_back(s);
+        inside_below_pivot += s < pivot;
+      }
+    }
+    if (below <= rank && rank < below + inside.size() + at_pivot) {
+      const std::size_t at = rank - below;
+      if (at < inside_below_pivot) return select(inside, at);
+      if (at < inside_below_pivot + at_pivot) return pivot;
+      return select(inside, at - at_pivot);
+    }
+  }
+  std::vector<double> steps(n);
+  for (std::size_t k = 0; k < n; ++k) steps[k] = step(k);
+  return select(steps, rank);
+}
+
+// The columns are large and written once, front to back: transparent huge
+// pages let the kernel map them 2 MB at a time instead of faulting 4-KB
+// pages one by one, which costs more than parsing the numbers (numpy
+// advises its large arrays the same way). Only a hint: ignored if refused.
+void AdviseHugePages(const std::vector<double>& column) {
+  constexpr std::uintptr_t kPage = 4096;
+  constexpr std::size_t kHugePage = std::size_t{2} << 20;
+  const auto first = reinterpret_cast<std::uintptr_t>(column.data());
+  const std::uintptr_t last = first + column.capacity() * sizeof(double);
+  const std::uintptr_t begin = (first + kPage - 1) & ~(kPage - 1);
+  const std::uintptr_t end = last & ~(kPage - 1);
+  if (end <= begin || end - begin < 2 * kHugePage) return;
+  ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
+
+// A column of the log the reader keeps, and where it goes.
+struct KeptColumn {
+  const SignalInfo* signal = nullptr;
+  std::size_t field = 0;
+  std::string name;
+  double factor = 1.0;
+};
+
+// The reader as a state machine fed the log's bytes in order, in pieces
+// that end at line ends (the file is streamed through a small buffer; text
+// in memory is one piece): first metadata and header, then rows.
+class Parser {
+ public:
+  Parser(std::string name, LogReadOptions options)
+      : name_(std::move(name)), options_(std::move(options)) {
+    log_.path = name_;
+  }
+
+  // The size of the whole log in bytes, if known: the columns are sized
+  // from it.
+  void ExpectBytes(std::size_t bytes) { expected_bytes_ = bytes; }
+
+  // Reads the complete lines of `window` (all of it if `last`: the log
+  // ends there) and returns how many bytes it used; the caller keeps the
+  // rest and passes it again, followed by more.
+  std::size_t Feed(std::string_view window, bool last) {
+    std::size_t used = 0;
+    if (!header_read_) {
+      used = ReadMetadataAndHeader(window, last);
+      if (!header_read_) {
+        if (last) {
+          Fail(std::max<std::size_t>(line_, 1), 0,
+               "empty weld log: no header line naming the columns");
+        }
+        return used;
+      }
+    }
+    return used + ParseRows(window.substr(used), last);
+  }
+
+  WeldLog Finish() {
+    if (rows_begun_) {
+      for (std::size_t k = 0; k < kept_.size(); ++k) out_[k]->resize(samples_);
+    }
+    if (samples_ < 2) {
+      Fail(std::max<std::size_t>(line_, 1), 0,
+           "only " + std::to_string(samples_) + " sample(s): a weld log needs at least two");
+    }
+    ApplyUnitFactors();
+    MeasureSampling();
+    FlagFullScale();
+    return std::move(log_);
+  }
+
+ private:
+  [[noreturn]] void Fail(std::size_t line, std::size_t column,
+                         const std::string& message) const {
+    throw InputError(FileLocation(name_, line, column) + ": " + message);
+  }
+
+  // Metadata, comments and blank lines, then the header; returns the bytes
+  // of the lines it took.
+  std::size_t ReadMetadataAndHeader(std::string_view window, bool last) {
+    std::size_t at = 0;
+    if (line_ == 0 && !bom_checked_) {
+      if (window.size() < 3 && !last) return 0;
+      if (window.substr(0, 3) == "\xEF\xBB\xBF") at = 3;  // UTF-8 byte-order mark
+      bom_checked_ = true;
+    }
+    while (at < window.size()) {
+      std::size_t end = window.find('\n', at);
+      if (end == std::string_view::npos) {
+        if (!last) break;
+        end = window.size();
+      }
+      std::string_view line = window.substr(at, end - at);
+      at = std::min(end + 1, window.size());
+      ++line_;
+      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+      const std::string_view trimmed = Trim(line);
+      if (trimmed.empty()) continue;
+      if (trimmed.front() != '#') {
+        const std::size_t header_line = line_;
+        SplitHeader(line);
+        MapColumns(header_line);
+        header_read_ = true;
+        return at;
+      }
+      const std::string_view body = Trim(trimmed.substr(1));
+      const std::size_t colon = body.find(':');
+      if (colon != std::string_view::npos && !Trim(body.substr(0, colon)).empty()) {
+        log_.metadata.emplace_back(std::string(Trim(body.substr(0, colon))),
+                                   std::string(Trim(body.substr(colon + 1))));
+      }
+    }
+    return at;
+  }
+
+  void SplitHeader(std::string_view header) {
+    // The delimiter the header uses most; a tab or `;` wins a tie, since
+    // names rarely contain them.
+    const auto count = [&](char c) { return std::count(header.begin(), header.end(), c); };
+    const long tabs = count('\t');
+    const long semicolons = count(';');
+    const long commas = count(',');
+    delimiter_ = ',';
+    if (tabs > 0 && tabs >= semicolons && tabs >= commas) {
+      delimiter_ = '\t';
+    } else if (semicolons > 0 && semicolons >= commas) {
+      delimiter_ = ';';
+    }
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t at = header.find(delimiter_, start);
+      header_names_.emplace_back(HeaderName(header.substr(
+          start, at == std::string_view::npos ? std::string_view::npos : at - start)));
+      if (at == std::string_view::npos) break;
+      start = at + 1;
+    }
+  }
+
+  std::string HeaderList() const {
+    std::string list;
+    for (const std::string& name : header_names_) {
+      if (!list.empty()) list += ", ";
+      list += "'" + Shown(name) + "'";
+    }
+    return list;
+  }
+
+  void MapColumns(std::size_t header_line) {
+    for (const SignalInfo& info : kSignals) {
+      std::vector<std::size_t> matches;
+      double name_factor = 1.0;
+      const auto given = options_.column_names.find(info.signal);
+      for (std::size_t field = 0; field < header_names_.size(); ++field) {
+        const std::string& column = header_names_[field];
+        if (given != options_.column_names.end()) {
+          if (EqualsIgnoreCase(column, Trim(given->second))) {
+            matches.push_back(field);
+            name_factor = UnitFactorOfName(column, info.si_unit).value_or(1.0);
+          }
+          continue;
+        }
+        const std::size_t base = std::strlen(info.base);
+        if (column.size() > base + 1 && EqualsIgnoreCase(column.substr(0, base), info.base) &&
+            column[base] == '_') {
+          if (const UnitInfo* unit = FindUnit(std::string_view(column).substr(base + 1),
+                                              info.si_unit)) {
+            matches.push_back(field);
+            name_factor = unit->factor;
+          }
+        }
+      }
+      const bool required =
+          info.signal == LogSignal::kTime ||
+          (info.signal == LogSignal::kSourceVoltage && options_.require_source_voltage) ||
+          (info.signal == LogSignal::kCurrent && options_.require_current) ||
+          (info.signal == LogSignal::kJointVoltage && options_.require_joint_voltage);
+      if (matches.empty()) {
+        if (given != options_.column_names.end()) {
+          Fail(header_line, 0,
+               "no column named '" + given->second + "' (--columns " + info.flag_key +
+                   "=" + given->second + "); the header has " + HeaderList());
+        }
+        if (!required) continue;
+        std::string expected;
+        for (const UnitInfo& unit : kUnits) {
+          if (unit.si_unit != std::string_view(info.si_unit)) continue;
+          expected += (expected.empty() ? "" : " or ") + std::string(info.base) + "_" + unit.name;
+        }
+        Fail(header_line, 0,
+             std::string("no ") + info.person + " column: expected " + expected +
+                 ", or name it with --columns " + info.flag_key + "=NAME; the header has " +
+                 HeaderList());
+      }
+      if (matches.size() > 1) {
+        Fail(header_line, 0,
+             std::string("more than one ") + info.person + " column: '" +
+                 header_names_[matches[0]] + "' (column " + std::to_string(matches[0] + 1) +
+                 ") and '" + header_names_[matches[1]] + "' (column " +
+                 std::to_string(matches[1] + 1) + "); choose one with --columns " +
+                 info.flag_key + "=NAME");
+      }
+      for (const KeptColumn& kept : kept_) {
+        if (kept.field == matches[0]) {
+          Fail(header_line, 0,
+               "column '" + header_names_[matches[0]] + "' is given as both the " +
+                   kept.signal->person + " and the " + info.person);
+        }
+      }
+      const auto unit = options_.unit_factors.find(info.signal);
+      KeptColumn kept;
+      kept.signal = &info;
+      kept.field = matches[0];
+      kept.name = header_names_[matches[0]];
+      kept.factor = unit != options_.unit_factors.end() ? unit->second : name_factor;
+      kept_.push_back(kept);
+    }
+    slot_of_field_.assign(header_names_.size(), -1);
+    for (std::size_t k = 0; k < kept_.size(); ++k) {
+      slot_of_field_[kept_[k].field] = static_cast<int>(k);
+      if (kept_[k].signal->signal == LogSignal::kTime) time_slot_ = static_cast<int>(k);
+    }
+  }
+
+  std::vector<double>& Column(LogSignal signal) {
+    switch (signal) {
+      case LogSignal::kTime: return log_.time_s;
+      case LogSignal::kSourceVoltage: return log_.e_w_V;
+      case LogSignal::kCurrent: return log_.i_w_A;
+      case LogSignal::kJointVoltage: return log_.u_arc_V;
+    }
+    throw std::logic_error("unknown LogSignal");
+  }
+
+  // Room for `rows` samples in every kept column, which are filled in
+  // place and grow only if the log has more rows than foreseen.
+  void MakeRoom(std::size_t rows) {
+    for (std::size_t k = 0; k < kept_.size(); ++k) {
+      out_[k] = &Column(kept_[k].signal->signal);
+      out_[k]->resize(samples_);
+      out_[k]->reserve(rows);
+      AdviseHugePages(*out_[k]);
+      out_[k]->resize(rows);
+      next_[k] = out_[k]->data() + samples_;
+    }
+    room_ = rows;
+  }
+
+  // The rows the log will have, from the first 64 KB of them, a little
+  // over; never more than its bytes can hold (a digit and a delimiter or
+  // line end per field).
+  std::size_t ForeseenRows(std::string_view rows) const {
+    constexpr std::size_t kSampleBytes = 64 * 1024;
+    const std::string_view sample = rows.substr(0, kSampleBytes);
+    const auto lines = static_cast<double>(std::count(sample.begin(), sample.end(), '\n'));
+    const std::size_t total = std::max(expected_bytes_, rows.size());
+    if (sample.size() == total) return static_cast<std::size_t>(lines) + 1;
+    constexpr double kMargin = 1.05;
+    const auto foreseen = static_cast<std::size_t>(
+        kMargin * lines * static_cast<double>(total) / static_cast<double>(sample.size()));
+    return std::min(foreseen + 1024, total / (2 * header_names_.size()) + 1);
+  }
+
+  // With `;` or tab between fields a `,` inside a number can only be a
+  // decimal comma; the first data row that has either mark decides.
+  void DecideDecimalSeparator(std::string_view row) {
+    const std::size_t mark = row.find_first_of(".,");
+    if (mark == std::string_view::npos) return;
+    decimal_point_ = row[mark];
+    decimal_decided_ = true;
+  }
+
+  static std::string_view FieldText(const char* from, const char* end, char delimiter) {
+    const char* stop = from;
+    while (stop < end && *stop != delimiter && *stop != '\n' && *stop != '\r') ++stop;
+    return {from, static_cast<std::size_t>(stop - from)};
+  }
+
+  // The rows of `window` up to its last line end (to its end if `last`);
+  // returns the bytes used.
+  std::size_t ParseRows(std::string_view window, bool last) {
+    std::size_t stop_at = window.size();
+    if (!last) {
+      const std::size_t newline = window.rfind('\n');
+      stop_at = newline == std::string_view::npos ? 0 : newline + 1;
+    }
+    if (stop_at == 0) return 0;
+    if (!rows_begun_) {
+      rows_begun_ = true;
+      decimal_decided_ = delimiter_ == ',';
+      MakeRoom(ForeseenRows(window));
+    }
+    const std::size_t fields = header_names_.size();
+    const char* const begin = window.data();
+    const char* const end = begin + stop_at;
+    const char* p = begin;
+    fast_float::parse_options number_format(fast_float::chars_format::general, decimal_point_);
+    while (p < end) {
+      const char* const row = p;
+      if (*p == '#') {  // a comment between rows
+        const void* newline = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
+        p = newline == nullptr ? end : static_cast<const char*>(newline) + 1;
+        ++line_;
+        continue;
+      }
+      if (*p == '\n' || *p == '\r' || *p == ' ' || *p == '\t') {
+        const char* q = p;
+        while (q < end && (*q == ' ' || *q == '\t' || *q == '\r')) ++q;
+        if (q == end || *q == '\n') {  // a blank line: fine at the end only
+          if (blank_line_ == 0) blank_line_ = line_ + 1;
+          p = q == end ? end : q + 1;
+          ++line_;
+          continue;
+        }
+      }
+      if (blank_line_ != 0) Fail(blank_line_, 0, "empty row between samples");
+      if (!decimal_decided_) {
+        const void* newline = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
+        DecideDecimalSeparator(std::string_view(
+            p, static_cast<std::size_t>(
+                   (newline == nullptr ? end : static_cast<const char*>(newline)) - p)));
+        number_format = fast_float::parse_options(fast_float::chars_format::general,
+                                                  decimal_point_);
+      }
+      if (samples_ == room_) MakeRoom(room_ + room_ / 2 + 1024);
+      const std::size_t line = line_ + 1;
+      const auto column = [&](const char* at) { return static_cast<std::size_t>(at - row) + 1; };
+      for (std::size_t field = 0; field < fields; ++field) {
+        while (p < end && *p == ' ') ++p;
+        const char* const field_start = p;
+        const int slot = slot_of_field_[field];
+        if (slot >= 0) {
+          const char* number = p;
+          if (number < end && *number == '+') ++number;
+          double value = 0;
+          const char* const short_end = ParseShortDecimal(number, end, decimal_point_, &value);
+          const auto parsed =
+              short_end != nullptr
+                  ? fast_float::from_chars_result{short_end, std::errc()}
+                  : fast_float::from_chars_advanced(number, end, value, number_format);
+          if (parsed.ec != std::errc() || parsed.ptr == number) {
+            const std::string_view shown = FieldText(p, end, delimiter_);
+            Fail(line, column(p),
+                 "column '" + kept_[slot].name + "': " +
+                     (shown.empty() ? std::string("empty field, expected a number")
+                                    : "expected a number, found '" + Shown(shown) + "'"));
+          }
+          if (!std::isfinite(value)) {
+            Fail(line, column(p),
+                 "column '" + kept_[slot].name + "': '" + Shown(FieldText(p, end, delimiter_)) +
+                     "' is not a finite number (NaN and Inf are not samples)");
+          }
+          if (slot == time_slot_) {
+            if (samples_ > 0 && !(value > previous_time_)) {
+              Fail(line, column(p),
+                   "time does not increase: " + Shown(FieldText(p, end, delimiter_)) +
+                       " follows " + ShortestText(previous_time_) + " at line " +
+                       std::to_string(previous_time_line_));
+            }
+            previous_time_ = value;
+            previous_time_line_ = line;
+          }
+          *next_[slot]++ = value;
+          low_[slot] = std::min(low_[slot], value);
+          high_[slot] = std::max(high_[slot], value);
+          p = parsed.ptr;
+        } else {
+          while (p < end && *p != delimiter_ && *p != '\n' && *p != '\r') ++p;
+        }
+        while (p < end && *p == ' ') ++p;
+        const bool last_field = field + 1 == fields;
+        if (p < end && *p == delimiter_) {
+          if (last_field) {
+            Fail(line, column(p),
+                 "more fields than the header's " + std::to_string(fields) + " columns");
+          }
+          ++p;
+          continue;
+        }
+        const bool line_end = p < end && (*p == '\n' || *p == '\r');
+        if (p == end || line_end) {
+          if (!last_field) {
+            Fail(line, column(p),
+                 std::string(p == end ? "truncated last line: " : "") + "row has " +
+                     std::to_string(field + 1) + " field(s), the header has " +
+                     std::to_string(fields));
+          }
+          if (p == end) {
+            Fail(line, column(p),
+                 "truncated last line: the file does not end with a line end");
+          }
+          if (*p == '\r') ++p;
+          if (p < end && *p == '\n') {
+            ++p;
+          } else {
+            Fail(line, column(p), "carriage return without a line feed");
+          }
+          ++samples_;
+          break;
+        }
+        Fail(line, column(p),
+             "column '" + header_names_[field] + "': unexpected '" + Shown({p, 1}) +
+                 "' in '" + Shown(FieldText(field_start, end, delimiter_)) + "'");
+      }
+      ++line_;
+    }
+    return stop_at;
+  }
+
+  void ApplyUnitFactors() {
+    for (const KeptColumn& kept : kept_) {
+      if (kept.factor == 1.0) continue;
+      for (double& value : Column(kept.signal->signal)) value *= kept.factor;
+    }
+  }
+
+  void MeasureSampling() {
+    const std::vector<double>& t = log_.time_s;
+    log_.sample_time_s = MedianStep_s(t);
+    log_.rate_Hz = 1.0 / log_.sample_time_s;
+    double sum = 0, sum_squares = 0;
+    std::size_t regular = 0;
+    for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+      const double step = t[k + 1] - t[k];
+      if (step > kGapFactor * log_.sample_time_s) {
+        log_.gaps.push_back({k + 1, step});
+        continue;
+      }
+      const double deviation = step - log_.sample_time_s;
+      sum += deviation;
+      sum_squares += deviation * deviation;
+      ++regular;
+    }
+    const double mean = sum / static_cast<double>(regular);
+    log_.sample_time_jitter_s =
+        std::sqrt(std::max(0.0, sum_squares / static_cast<double>(regular) - mean * mean));
+  }
+
+  // Runs of two or more samples at the column's maximum code, and at its
+  // minimum when that is negative: a DC weld never drives current or
+  // voltage below zero, so a flat negative extreme is the sensor's.
+  std::vector<std::size_t> FlatTops(LogSignal signal) {
+    const std::vector<double>& x = Column(signal);
+    std::vector<std::size_t> flagged;
+    if (x.empty()) return flagged;
+    double minimum = 0, maximum = 0;
+    for (std::size_t k = 0; k < kept_.size(); ++k) {
+      if (kept_[k].signal->signal != signal) continue;
+      // Scaling by a positive unit factor keeps the extremes where they are.
+      minimum = low_[k] * kept_[k].factor;
+      maximum = high_[k] * kept_[k].factor;
+    }
+    std::size_t k = 0;
+    while (k < x.size()) {
+      const bool at_top = x[k] == maximum || (minimum < 0 && x[k] == minimum);
+      if (!at_top) {
+        ++k;
+        continue;
+      }
+      std::size_t run_end = k + 1;
+      while (run_end < x.size() && x[run_end] == x[k]) ++run_end;
+      if (run_end - k >= 2) {
+        for (std::size_t j = k; j < run_end; ++j) flagged.push_back(j);
+      }
+      k = run_end;
+    }
+    return flagged;
+  }
+
+  void FlagFullScale() {
+    log_.current_saturated = FlatTops(LogSignal::kCurrent);
+    log_.voltage_saturated = FlatTops(LogSignal::kJointVoltage);
+  }
+
+  const std::string name_;
+  const LogReadOptions options_;
+  WeldLog log_;
+  std::size_t expected_bytes_ = 0;
+  std::size_t line_ = 0;  // lines read so far
+  bool bom_checked_ = false;
+  bool header_read_ = false;
+  bool rows_begun_ = false;
+  bool decimal_decided_ = false;
+  char delimiter_ = ',';
+  char decimal_point_ = '.';
+  std::size_t blank_line_ = 0;  // the first blank line after the header, if any
+  std::vector<std::string> header_names_;
+  std::vector<KeptColumn> kept_;
+  std::vector<int> slot_of_field_;
+  int time_slot_ = -1;
+  // By kept column: its vector, where its next value goes, its extremes.
+  std::array<std::vector<double>*, kSignalCount> out_{};
+  std::array<double*, kSignalCount> next_{};
+  std::array<double, kSignalCount> low_{{kInfinity, kInfinity, kInfinity, kInfinity}};
+  std::array<double, kSignalCount> high_{{-kInfinity, -kInfinity, -kInfinity, -kInfinity}};
+  std::size_t samples_ = 0;
+  std::size_t room_ = 0;
+  double previous_time_ = 0;
+  std::size_t previous_time_line_ = 0;
+};
+
+}  // namespace
+
+void LogReadOptions::ParseColumnsFlag(std::string_view flag) {
+  ForEachFlagItem("--columns", flag,
+                  [&](std::string_view key, std::string_view value, std::string_view whole) {
+                    const SignalInfo& info = SignalOfFlagItem("--columns", key, whole);
+                    column_names[info.signal] = std::string(value);
+                  });
+}
+
+void LogReadOptions::ParseUnitsFlag(std::string_view flag) {
+  ForEachFlagItem("--units", flag,
+                  [&](std::string_view key, std::string_view value, std::string_view whole) {
+                    const SignalInfo& info = SignalOfFlagItem("--units", key, whole);
+                    const UnitInfo* unit = FindUnit(value, info.si_unit);
+                    if (unit == nullptr) {
+                      std::string allowed;
+                      for (const UnitInfo& u : kUnits) {
+                        if (u.si_unit != std::string_view(info.si_unit)) continue;
+                        allowed += (allowed.empty() ? "" : ", ") + std::string(u.name);
+                      }
+                      throw InputError("--units: '" + std::string(value) + "' in '" +
+                                       std::string(whole) + "' is not a unit of " +
+                                       info.person + " (" + allowed + ")");
+                    }
+                    unit_factors[info.signal] = unit->factor;
+                  });
+}
+
+std::string WeldLog::Metadata(std::string_view key) const {
+  for (const auto& [name, value] : metadata) {
+    if (name == key) return value;
+  }
+  return "";
+}
+
+struct WeldLogStreamReader::Impl {
+  Parser parser;
+  bool ended = false;
+};
+
+WeldLogStreamReader::WeldLogStreamReader(std::string name, const LogReadOptions& options)
+    : impl_(std::make_unique<Impl>(Impl{Parser(std::move(name), options)})) {}
+WeldLogStreamReader::~WeldLogStreamReader() = default;
+WeldLogStreamReader::WeldLogStreamReader(WeldLogStreamReader&&) noexcept = default;
+WeldLogStreamReader& WeldLogStreamReader::operator=(WeldLogStreamReader&&) noexcept = default;
+
+void WeldLogStreamReader::ExpectBytes(std::size_t bytes) { impl_->parser.ExpectBytes(bytes); }
+
+std::size_t WeldLogStreamReader::Feed(std::string_view bytes, bool last) {
+  if (impl_->ended) throw std::logic_error("WeldLogStreamReader::Feed after the last piece");
+  impl_->ended = last;
+  return impl_->parser.Feed(bytes, last);
+}
+
+WeldLog WeldLogStreamReader::Finish() {
+  if (!impl_->ended) {
+    throw std::logic_error("WeldLogStreamReader::Finish before the last piece was fed");
+  }
+  return impl_->parser.Finish();
+}
+
+WeldLog ParseWeldLog(std::string_view text, const std::string& name,
+                     const LogReadOptions& options) {
+  WeldLogStreamReader reader(name, options);
+  reader.ExpectBytes(text.size());
+  reader.Feed(text, /*last=*/true);
+  return reader.Finish();
+}
+
+WeldLog ReadWeldLog(const std::string& path, const LogReadOptions& options) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat status {};
+  if (::fstat(fd, &status) != 0 || !S_ISREG(status.st_mode)) {
+    throw InputError(path + ": not a regular file");
+  }
+  WeldLogStreamReader parser(path, options);
+  parser.ExpectBytes(static_cast<std::size_t>(status.st_size));
+  // Streamed through a buffer that stays in the cache: copying from the
+  // page cache costs less than mapping the file page by page.
+  constexpr std::size_t kBufferBytes = std::size_t{1} << 18;
+  std::vector<char> buffer(kBufferBytes);
+  std::size_t filled = 0;
+  bool at_end = false;
+  while (true) {
+    while (!at_end && filled < buffer.size()) {
+      const ssize_t got = ::read(fd, buffer.data() + filled, buffer.size() - filled);
+      if (got < 0) {
+        if (errno == EINTR) continue;
+        throw InputError(path + ": cannot read: " + std::strerror(errno));
+      }
+      if (got == 0) at_end = true;
+      filled += static_cast<std::size_t>(got);
+    }
+    const std::size_t used = parser.Feed(std::string_view(buffer.data(), filled), at_end);
+    if (at_end) break;
+    if (used == 0) {
+      buffer.resize(2 * buffer.size());  // a line longer than the buffer
+    } else {
+      std::memmove(buffer.data(), buffer.data() + used, filled - used);
+      filled -= used;
+    }
+  }
+  return parser.Finish();
+}
+
+}  // namespace gmaw

@@ -1,0 +1,154 @@
+// Reading spec.json (gmaw-spec/1): the paper's specification as shipped,
+// the defaults, and every complaint naming its JSON path.
+
+#include "gmaw/design/control_spec.h"
+
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "gmaw/core/errors.h"
+#include "gmaw/core/json_file.h"
+
+namespace gmaw {
+namespace {
+
+using ::testing::HasSubstr;
+
+ControlSpec Parse(const std::string& text) {
+  const JsonDocument document = JsonDocument::Parse(text, "spec.json");
+  return ReadControlSpec(document.root());
+}
+
+// The message of the InputError that reading `text` throws.
+std::string ErrorOf(const std::string& text) {
+  try {
+    Parse(text);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "(no error)";
+}
+
+const char* const kMinimal = R"({ "schema": "gmaw-spec/1",
+  "short_circuit": { "settling_time_s": 125e-6, "ramp_A_per_s": 60000 },
+  "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": -20000 } })";
+
+TEST(ControlSpec, ReadsThePapersSpecificationAsShipped) {
+  const ControlSpec spec = ReadControlSpec(std::string(GMAW_SOURCE_DIR) + "/data/spec-paper.json");
+  EXPECT_EQ(spec.control_rate_Hz, 100000);
+  EXPECT_EQ(spec.computation_delay_samples, 1);
+  EXPECT_EQ(spec.e_w_min_V, 0);
+  EXPECT_EQ(spec.e_w_max_V, 100);
+  EXPECT_EQ(spec.short_circuit.settling_time_s, 125e-6);
+  EXPECT_EQ(spec.short_circuit.ramp_A_per_s, 60000);
+  EXPECT_EQ(spec.arc.settling_time_s, 500e-6);
+  EXPECT_EQ(spec.arc.ramp_A_per_s, -20000);
+  EXPECT_EQ(spec.arc.settling_band, 0.05);
+  EXPECT_EQ(spec.floor_current_A, 130);
+  EXPECT_EQ(spec.switching.u_arc_threshold_V, 14.4);
+}
+
+TEST(ControlSpec, OmittedKeysTakeTheDocumentedDefaults) {
+  const ControlSpec spec = Parse(kMinimal);
+  EXPECT_EQ(spec.control_rate_Hz, 100000);
+  EXPECT_EQ(spec.computation_delay_samples, 1);
+  EXPECT_EQ(spec.e_w_min_V, 0);
+  EXPECT_EQ(spec.e_w_max_V, 100);
+  EXPECT_EQ(spec.short_circuit.settling_band, 0.05);
+  EXPECT_EQ(spec.arc.settling_band, 0.05);
+  EXPECT_EQ(spec.floor_current_A, 0);
+  EXPECT_EQ(spec.switching.u_arc_threshold_V, 14.4);
+  EXPECT_EQ(spec.switching.gradient_filter_time_s, 20e-6);
+  // "Significantly positive": a quarter of the short circuit's own ramp.
+  EXPECT_EQ(spec.switching.short_circuit_gradient_A_per_s, 15000);
+  EXPECT_EQ(spec.switching.arc_gradient_A_per_s, 0);
+}
+
+TEST(ControlSpec, WritesBackWhatItRead) {
+  const ControlSpec spec = ReadControlSpec(std::string(GMAW_SOURCE_DIR) + "/data/spec-paper.json");
+  const std::string text = DumpJson(ControlSpecToJson(spec));
+  const ControlSpec again = Parse(text);
+  EXPECT_EQ(DumpJson(ControlSpecToJson(again)), text);
+  EXPECT_EQ(again.floor_current_A, spec.floor_current_A);
+  EXPECT_EQ(again.switching.short_circuit_gradient_A_per_s,
+            spec.switching.short_circuit_gradient_A_per_s);
+}
+
+TEST(ControlSpec, RefusesAnotherSchemaNamingIt) {
+  EXPECT_THAT(ErrorOf(R"({ "schema": "gmaw-gains/1" })"),
+              HasSubstr("unknown schema \"gmaw-gains/1\""));
+}
+
+TEST(ControlSpec, AMissingSettlingTimeNamesItsPath) {
+  EXPECT_THAT(ErrorOf(R"({ "schema": "gmaw-spec/1",
+    "short_circuit": { "ramp_A_per_s": 60000 },
+    "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": -20000 } })"),
+              HasSubstr("spec.json: $.short_circuit.settling_time_s: missing"));
+}
+
+TEST(ControlSpec, AKeyInAnotherUnitIsAUnitViolation) {
+  EXPECT_THAT(ErrorOf(R"({ "schema": "gmaw-spec/1",
+    "short_circuit": { "settling_time_s": 125e-6, "ramp_A_per_ms": 60 },
+    "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": -20000 } })"),
+              HasSubstr("$.short_circuit.ramp_A_per_ms: gmaw-spec/1 takes SI units: "
+                        "expected \"ramp_A_per_s\""));
+  // Also for an optional key, which would otherwise fall back silently.
+  EXPECT_THAT(ErrorOf(R"({ "schema": "gmaw-spec/1",
+    "short_circuit": { "settling_time_s": 125e-6, "ramp_A_per_s": 60000 },
+    "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": -20000, "floor_current_kA": 0.13 } })"),
+              HasSubstr("$.arc.floor_current_kA: gmaw-spec/1 takes SI units"));
+}
+
+TEST(ControlSpec, ValuesOutOfRangeNameTheirPaths) {
+  const auto with = [](const std::string& top, const std::string& sc,
+                       const std::string& arc) {
+    return R"({ "schema": "gmaw-spec/1", )" + top +
+           R"( "short_circuit": { "settling_time_s": 125e-6, "ramp_A_per_s": 60000 )" + sc +
+           R"( }, "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": -20000 )" + arc + " } }";
+  };
+  EXPECT_THAT(ErrorOf(with(R"("control_rate_Hz": -5,)", "", "")),
+              HasSubstr("$.control_rate_Hz: expected a positive number"));
+  EXPECT_THAT(ErrorOf(with(R"("control_rate_Hz": 33333.3,)", "", "")),
+              HasSubstr("$.control_rate_Hz: expected a whole number of hertz"));
+  EXPECT_THAT(ErrorOf(with(R"("computation_delay_samples": 0.5,)", "", "")),
+              HasSubstr("$.computation_delay_samples: expected an integer"));
+  EXPECT_THAT(ErrorOf(with(R"("e_w_limits_V": [100, 0],)", "", "")),
+              HasSubstr("$.e_w_limits_V: expected min < max"));
+  EXPECT_THAT(ErrorOf(with(R"("e_w_limits_V": [0],)", "", "")),
+              HasSubstr("$.e_w_limits_V: expected [min, max]"));
+  EXPECT_THAT(ErrorOf(with("", R"(, "settling_band": 5)", "")),
+              HasSubstr("$.short_circuit.settling_band: expected a number in (0, 1)"));
+  EXPECT_THAT(ErrorOf(with("", "", R"(, "floor_current_A": -1)")),
+              HasSubstr("$.arc.floor_current_A: expected a number >= 0"));
+  EXPECT_THAT(ErrorOf(with(R"("switching": { "u_arc_threshold_V": "14.4" },)", "", "")),
+              HasSubstr("$.switching.u_arc_threshold_V: expected a number, found string"));
+  EXPECT_THAT(ErrorOf(with(R"("switching": { "arc_gradient_A_per_s": 100 },)", "", "")),
+              HasSubstr("$.switching.arc_gradient_A_per_s: expected a number <= 0"));
+}
+
+TEST(ControlSpec, RampsMustRiseInTheShortCircuitAndNotInTheArc) {
+  EXPECT_THAT(ErrorOf(R"({ "schema": "gmaw-spec/1",
+    "short_circuit": { "settling_time_s": 125e-6, "ramp_A_per_s": -60000 },
+    "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": -20000 } })"),
+              HasSubstr("$.short_circuit.ramp_A_per_s: the short circuit's current must rise"));
+  EXPECT_THAT(ErrorOf(R"({ "schema": "gmaw-spec/1",
+    "short_circuit": { "settling_time_s": 125e-6, "ramp_A_per_s": 60000 },
+    "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": 20000 } })"),
+              HasSubstr("$.arc.ramp_A_per_s: the arc's current must not rise"));
+}
+
+TEST(ControlSpec, ValidateNamesTheOffendingValues) {
+  ControlSpec spec;
+  spec.control_rate_Hz = 0;
+  try {
+    spec.Validate();
+    FAIL() << "a zero control rate was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_THAT(error.what(), HasSubstr("control_rate_Hz = 0"));
+  }
+}
+
+}  // namespace
+}  // namespace gmaw

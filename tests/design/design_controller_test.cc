@@ -1,0 +1,164 @@
+// The whole design on the paper's model and spec, and the paths it takes
+// when sampling breaks the continuous design or no gain meets the spec.
+
+#include "gmaw/design/controller_design.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gmaw/design/controller_config.h"
+#include "gmaw/design/robustness.h"
+#include "gmaw/core/json_file.h"
+
+namespace gmaw {
+namespace {
+
+// The figures the design is held to: the switched closed loop's dI/dt
+// within 2 % of its target (the paper reached about 5 % on its machine),
+// and the Monte Carlo's worst case within 5 %.
+constexpr double kClosedLoopDidtTolerance = 0.02;
+constexpr double kMonteCarloDidtTolerance = 0.05;
+// The controller's ramp is alpha T rounded to float.
+constexpr double kFloatRounding = 1e-6;
+
+ControlSpec PaperSpec() { return ReadControlSpec(GMAW_SOURCE_DIR "/data/spec-paper.json"); }
+CircuitModel PaperModel() { return ReadCircuitModel(GMAW_SOURCE_DIR "/data/model-paper.json"); }
+
+class PaperDesign : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    design_ = new ControllerDesign(DesignController(PaperModel(), PaperSpec()));
+  }
+  static void TearDownTestSuite() {
+    delete design_;
+    design_ = nullptr;
+  }
+  static const ControllerDesign& design() { return *design_; }
+
+ private:
+  static ControllerDesign* design_;
+};
+ControllerDesign* PaperDesign::design_ = nullptr;
+
+TEST_F(PaperDesign, MeetsBothSettlingTimesInTheDiscreteLoopTheFirmwareRuns) {
+  EXPECT_TRUE(design().meets_spec) << design().message;
+  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+    const LoopAnalysis& z = design().phase(p).discrete_loop;
+    const double asked = PaperSpec().phase(p).settling_time_s;
+    EXPECT_TRUE(z.stable) << PhaseName(p);
+    EXPECT_LE(z.settling_time_from_response_s, asked) << PhaseName(p);
+    EXPECT_LE(z.settling_time_after_switch_s, asked) << PhaseName(p);
+    EXPECT_GT(design().phase(p).settling_margin_s, 0) << PhaseName(p);
+  }
+}
+
+TEST_F(PaperDesign, RampsWithinTwoPercentOfSixtyAndTwentyAmperesPerMillisecondInClosedLoop) {
+  ASSERT_TRUE(design().closed_loop.has_value());
+  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+    const ClosedLoopPhaseResult& r = design().closed_loop->results.phase(p);
+    EXPECT_GT(r.phases, 10u) << PhaseName(p);
+    const double alpha = PaperSpec().phase(p).ramp_A_per_s;
+    EXPECT_NEAR(r.target_didt_A_per_s, alpha, kFloatRounding * std::abs(alpha));
+    EXPECT_LE(std::abs(r.didt_error), kClosedLoopDidtTolerance)
+        << PhaseName(p) << ": " << r.didt_A_per_s << " A/s";
+  }
+}
+
+TEST_F(PaperDesign, StaysStableAndWithinFivePercentOverTheMonteCarlo) {
+  ASSERT_TRUE(design().robustness.has_value());
+  const RobustnessResult& r = *design().robustness;
+  EXPECT_GE(r.samples.size(), 200u);
+  EXPECT_TRUE(r.all_stable);
+  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+    const RobustnessPhaseSummary& s = r.phase(p);
+    EXPECT_EQ(s.unstable, 0u) << PhaseName(p);
+    EXPECT_EQ(s.meeting_settling, r.samples.size()) << PhaseName(p);
+    EXPECT_EQ(s.models_missing_detections, 0u) << PhaseName(p);
+    EXPECT_LE(std::abs(s.worst_didt_error), kMonteCarloDidtTolerance)
+        << PhaseName(p) << ": model " << s.worst_didt_model;
+  }
+}
+
+TEST(ControllerDesign, AGradientThresholdAtHalfTheRampMissesOnsetsOfLowArcVoltageModels) {
+  // Why the detector's default is a quarter of the short circuit's ramp:
+  // at half of it (30 A/ms) a model whose arc voltage is low lets the
+  // arc's PID cut E_W before the filtered gradient gets there, and the
+  // short circuit runs on the arc's gains and ramp, off by far more than
+  // 5 %.
+  ControlSpec spec = PaperSpec();
+  spec.switching.short_circuit_gradient_A_per_s = 0.5 * spec.short_circuit.ramp_A_per_s;
+  ControllerDesignOptions options;
+  options.simulate_closed_loop = false;  // the Monte Carlo's own runs suffice
+  const ControllerDesign d = DesignController(PaperModel(), spec, options);
+  ASSERT_TRUE(d.robustness.has_value());
+  EXPECT_GT(d.robustness->short_circuit.models_missing_detections, 0u);
+  EXPECT_GT(std::abs(d.robustness->arc.worst_didt_error), kMonteCarloDidtTolerance);
+  // Every model that went off by more than 5 % is one with a missed onset.
+  for (const RobustnessSample& s : d.robustness->samples) {
+    const bool missed = s.short_circuit.missed_detections + s.arc.missed_detections > 0;
+    if (missed) continue;
+    for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+      EXPECT_LE(std::abs(s.phase(p).didt_error), kMonteCarloDidtTolerance);
+    }
+  }
+}
+
+TEST_F(PaperDesign, CarriesTheTableTheFirmwareBuildsFromItsGains) {
+  EXPECT_EQ(ControllerConfigToJson(design().controller),
+            ControllerConfigToJson(MakeControllerConfig(design().gains(), PaperSpec())));
+}
+
+TEST_F(PaperDesign, JudgesItsOwnGainsAsTheDesignDidWhenEvaluated) {
+  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+    const PhaseDesign evaluated =
+        EvaluatePhase(PaperModel(), p, PaperSpec(), design().phase(p).gains);
+    EXPECT_TRUE(evaluated.meets_spec);
+    EXPECT_EQ(evaluated.settling_margin_s, design().phase(p).settling_margin_s);
+    EXPECT_EQ(evaluated.discrete_loop.margins.peak_sensitivity,
+              design().phase(p).discrete_loop.margins.peak_sensitivity);
+  }
+}
+
+TEST(ControllerDesign, RetunesInTheZPlaneWhenSamplingBreaksTheContinuousDesign) {
+  ControlSpec spec = PaperSpec();
+  spec.control_rate_Hz = 50000;  // 2.5 samples of delay and hold per 50 us
+  const ControllerDesignOptions options;
+  const PhaseDesign d = DesignPhase(PaperModel(), Phase::kShortCircuit, spec, options);
+  ASSERT_TRUE(d.continuous_design.has_value());
+  const LoopAnalysis sampled = AnalyseDiscreteLoop(
+      PaperModel(), Phase::kShortCircuit, d.continuous_design->gains, spec);
+  EXPECT_TRUE(!sampled.meets_settling ||
+              sampled.margins.peak_sensitivity > options.pid.max_peak_sensitivity)
+      << "the continuous design survives sampling at 50 kHz";
+  EXPECT_TRUE(d.retuned_in_z_plane);
+  EXPECT_TRUE(d.meets_spec) << d.message;
+}
+
+TEST(ControllerDesign, SaysTheFastestSettlingAndARateThatMeetsWhenNoGainDoes) {
+  ControlSpec spec = PaperSpec();
+  spec.control_rate_Hz = 20000;  // 125 us is two and a half periods
+  const ControllerDesignOptions options;
+  const PhaseDesign d = DesignPhase(PaperModel(), Phase::kShortCircuit, spec, options);
+  EXPECT_FALSE(d.meets_spec);
+  EXPECT_GT(d.fastest_settling_time_s, spec.short_circuit.settling_time_s);
+  EXPECT_NE(d.message.find("would meet the spec"), std::string::npos) << d.message;
+  ASSERT_GT(d.control_rate_that_meets_Hz, spec.control_rate_Hz);
+  EXPECT_EQ(d.control_rate_that_meets_Hz, std::round(d.control_rate_that_meets_Hz));
+  spec.control_rate_Hz = d.control_rate_that_meets_Hz;
+  EXPECT_TRUE(DesignPhase(PaperModel(), Phase::kShortCircuit, spec, options).meets_spec)
+      << "at the rate it names";
+}
+
+TEST(ControllerDesign, JudgesThePapersShortCircuitGainsUnstableWithoutThrowing) {
+  const SwitchedPidGains paper = ReadGainsFile(GMAW_SOURCE_DIR "/data/gains-paper-5pct.json");
+  const PhaseDesign d =
+      EvaluatePhase(PaperModel(), Phase::kShortCircuit, PaperSpec(), paper.short_circuit);
+  EXPECT_FALSE(d.discrete_loop.stable);
+  EXPECT_FALSE(d.meets_spec);
+  EXPECT_TRUE(std::isinf(d.settling_margin_s) && d.settling_margin_s < 0);
+  EXPECT_NE(d.message.find("unstable"), std::string::npos) << d.message;
+}
+
+}  // namespace
+}  // namespace gmaw

@@ -1,0 +1,57 @@
+// The fuzzer's past crash inputs (tests/fuzz/regressions/) and its seed
+// corpus, read back in every build: each must be refused with an
+// InputError naming the file or read into a whole log
+// (tests/fuzz/weld_log_fuzz_check.h), never crash.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "fuzz/weld_log_fuzz_check.h"
+#include "gmaw/core/file_io.h"
+
+namespace gmaw {
+namespace {
+
+std::vector<std::filesystem::path> FilesIn(const char* folder) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(GMAW_SOURCE_DIR) / folder)) {
+    if (entry.is_regular_file()) files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST(WeldLogFuzzRegressions, EveryPastCrashInputIsRefusedOrReadWhole) {
+  for (const auto& file : FilesIn("tests/fuzz/regressions")) {
+    const std::string bytes = ReadFile(file.string());
+    for (const LogReadOptions& options : fuzz::ReaderOptionSets()) {
+      EXPECT_EQ(fuzz::CheckWeldLogBytes(bytes, options), "") << file;
+    }
+  }
+}
+
+TEST(WeldLogFuzzRegressions, EverySeedIsReadWholeByAtLeastOneOfTheToolsReaders) {
+  const auto seeds = FilesIn("tests/fuzz/corpus");
+  ASSERT_GE(seeds.size(), 3u);
+  for (const auto& file : seeds) {
+    const std::string bytes = ReadFile(file.string());
+    int read = 0;
+    for (const LogReadOptions& options : fuzz::ReaderOptionSets()) {
+      EXPECT_EQ(fuzz::CheckWeldLogBytes(bytes, options), "") << file;
+      try {
+        ParseWeldLog(bytes, fuzz::kFuzzLogName, options);
+        ++read;
+      } catch (const InputError&) {
+      }
+    }
+    EXPECT_GE(read, 1) << file << " reaches no further than the header";
+  }
+}
+
+}  // namespace
+}  // namespace gmaw

@@ -1,0 +1,228 @@
+#include "gmaw/pipeline/pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <unistd.h>
+#include <sstream>
+
+#include "gmaw/codegen/gain_table_codegen.h"
+#include "gmaw/model/circuit_model.h"
+#include "gmaw/core/errors.h"
+#include "gmaw/core/file_io.h"
+#include "gmaw/core/json_file.h"
+
+namespace gmaw {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kSourceDir = GMAW_SOURCE_DIR;
+
+// A scratch folder per test, removed afterwards.
+class ScratchDir {
+ public:
+  ScratchDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() /
+            ("gmaw-pipeline-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~ScratchDir() { fs::remove_all(path_); }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+void WriteText(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path) << text;
+}
+
+bool HasStagingLeft(const fs::path& output_dir) {
+  for (const auto& entry : fs::directory_iterator(output_dir)) {
+    if (entry.path().filename().string().rfind(".staging", 0) == 0) return true;
+  }
+  return false;
+}
+
+// An output folder holding a model.json from an earlier run, and a firmware
+// tree holding an earlier gain table: a failed run must leave both.
+struct EarlierRun {
+  explicit EarlierRun(const fs::path& root) : output(root / "out"), firmware(root / "firmware") {
+    WriteText(output / "model.json", "earlier model\n");
+    fs::copy(kSourceDir / "firmware_template", firmware, fs::copy_options::recursive);
+    WriteText(GainTableHeaderPath(firmware.string()), "// earlier gain table\n");
+  }
+  void ExpectUntouched() const {
+    EXPECT_EQ(ReadFile((output / "model.json").string()), "earlier model\n");
+    EXPECT_EQ(ReadFile(GainTableHeaderPath(firmware.string())), "// earlier gain table\n");
+    EXPECT_FALSE(HasStagingLeft(output));
+  }
+  PipelineOptions Options(const std::string& log) const {
+    PipelineOptions options;
+    options.log_paths = {log};
+    options.output_dir = output.string();
+    options.firmware_dir = firmware.string();
+    options.quiet = true;
+    return options;
+  }
+  fs::path output;
+  fs::path firmware;
+};
+
+TEST(PipelineFailures, AMalformedLogStopsAtTheFirstStepWithExit2AndChangesNothing) {
+  ScratchDir scratch;
+  const EarlierRun earlier(scratch.path());
+  const fs::path log = scratch.path() / "broken.csv";
+  WriteText(log, "t_s,e_w_V,i_w_A,u_arc_V\n0,21.1,100,20\n1e-5,21.1,oops,20\n");
+  std::ostringstream progress;
+  const PipelineSummary summary = RunPipeline(earlier.Options(log.string()), progress);
+  EXPECT_EQ(summary.exit_status, kExitBadInput);
+  ASSERT_FALSE(summary.steps.empty());
+  EXPECT_EQ(summary.steps.back().name, "measure");
+  // The reader's message names the file and the line.
+  EXPECT_NE(summary.steps.back().message.find("broken.csv:3"), std::string::npos)
+      << summary.steps.back().message;
+  earlier.ExpectUntouched();
+}
+
+TEST(PipelineFailures, ALogWithoutShortCircuitsStopsAtIdentificationWithExit2) {
+  ScratchDir scratch;
+  const EarlierRun earlier(scratch.path());
+  const fs::path log = scratch.path() / "arc-only.csv";
+  std::string text = "t_s,e_w_V,i_w_A,u_arc_V\n";
+  for (int k = 0; k < 5000; ++k) {
+    text += std::to_string(k * 2e-5) + ",21.1," + std::to_string(100 + (k % 7)) + ",20.5\n";
+  }
+  WriteText(log, text);
+  std::ostringstream progress;
+  const PipelineSummary summary = RunPipeline(earlier.Options(log.string()), progress);
+  EXPECT_EQ(summary.exit_status, kExitBadInput);
+  ASSERT_FALSE(summary.steps.empty());
+  EXPECT_EQ(summary.steps.back().name, "identify");
+  earlier.ExpectUntouched();
+}
+
+TEST(PipelineFailures, ASpecNoGainCanMeetStopsAtTheDesignWithExit3AndChangesNothing) {
+  ScratchDir scratch;
+  const EarlierRun earlier(scratch.path());
+  // 2 us of settling at a 100 kHz control rate: less than one sample.
+  const fs::path spec = scratch.path() / "spec-impossible.json";
+  std::string text = ReadFile((kSourceDir / "data" / "spec-paper.json").string());
+  const std::string sc = "\"settling_time_s\": 125e-6";
+  ASSERT_NE(text.find(sc), std::string::npos);
+  text.replace(text.find(sc), sc.size(), "\"settling_time_s\": 2e-6");
+  WriteText(spec, text);
+  PipelineOptions options = earlier.Options((kSourceDir / "data" / "openloop-paper.csv").string());
+  options.spec_path = spec.string();
+  std::ostringstream progress;
+  const PipelineSummary summary = RunPipeline(options, progress);
+  EXPECT_EQ(summary.exit_status, kExitUnusableResult);
+  ASSERT_FALSE(summary.steps.empty());
+  EXPECT_EQ(summary.steps.back().name, "design");
+  earlier.ExpectUntouched();
+}
+
+#ifdef GMAW_PIPELINE_SAMPLE_DIR
+// The fixture pipeline_sample_run (tests/run_pipeline_sample.sh) ran the main
+// job on data/openloop-paper.csv into this folder.
+const fs::path kSample = GMAW_PIPELINE_SAMPLE_DIR;
+const fs::path kOut = kSample / "out";
+
+// The sample log is simulated from the paper's model: the identified
+// parameters that the data determine come back within this of it (the
+// identification's own tests hold it to 2 % on purpose-made logs; this one
+// only guards the pipeline's wiring).
+constexpr double kWellDeterminedTolerance = 0.05;
+// The figure for the switched closed loop: dI/dt within 2 % of the
+// ramps of the spec.
+constexpr double kDidtTolerance = 0.02;
+
+TEST(PipelineOnTheSampleLog, WritesEveryOutputAndLeavesNoStagingBehind) {
+  for (const char* name : {"model.json", "design.json", "gain_table.hpp", "gmaw_fw.elf",
+                           "gmaw_fw.bin", "gmaw_fw.hex", "gmaw_fw.map", "gmaw_fw.size.txt",
+                           "metrics.json", "openloop-sim.csv", "closedloop-sim.csv",
+                           "report.html"}) {
+    EXPECT_TRUE(fs::is_regular_file(kOut / name)) << name;
+    EXPECT_GT(fs::file_size(kOut / name), 0u) << name;
+  }
+  EXPECT_FALSE(HasStagingLeft(kOut));
+}
+
+TEST(PipelineOnTheSampleLog, IdentifiesTheModelTheSampleWasSimulatedFrom) {
+  const CircuitModel model = ReadCircuitModel((kOut / "model.json").string());
+  const CircuitModel paper = ReadCircuitModel((kSourceDir / "data" / "model-paper.json").string());
+  EXPECT_NEAR(model.arc.R_arc_ohm, paper.arc.R_arc_ohm,
+              kWellDeterminedTolerance * paper.arc.R_arc_ohm);
+  EXPECT_NEAR(model.arc.E_ac_V, paper.arc.E_ac_V, kWellDeterminedTolerance * paper.arc.E_ac_V);
+  EXPECT_NEAR(model.short_circuit.R1_ohm, paper.short_circuit.R1_ohm,
+              kWellDeterminedTolerance * paper.short_circuit.R1_ohm);
+}
+
+TEST(PipelineOnTheSampleLog, DesignsGainsThatMeetTheSpec) {
+  const JsonDocument design = JsonDocument::Load((kOut / "design.json").string());
+  design.root().RequireSchema("gmaw-design/1");
+  EXPECT_TRUE(design.root().At("meets_spec").Boolean());
+}
+
+TEST(PipelineOnTheSampleLog, PutsTheDesignsGainTableIntoTheFirmwareTree) {
+  EXPECT_EQ(ReadFile(GainTableHeaderPath((kSample / "firmware").string())),
+            ReadFile((kOut / "gain_table.hpp").string()));
+  CodegenOptions check;
+  check.design_path = (kOut / "design.json").string();
+  check.firmware_dir = (kSample / "firmware").string();
+  check.check = true;
+  EXPECT_EQ(GenerateGainTable(check).status, CodegenStatus::kUpToDate);
+}
+
+TEST(PipelineOnTheSampleLog, BuildsAnArmImageWithinTheFlashAndRamBudget) {
+  const std::string elf = ReadFile((kOut / "gmaw_fw.elf").string());
+  ASSERT_GE(elf.size(), 20u);
+  EXPECT_EQ(elf.substr(0, 4), "\x7f" "ELF");
+  EXPECT_EQ(static_cast<unsigned char>(elf[18]), 40u);  // e_machine EM_ARM
+  std::istringstream sizes(ReadFile((kOut / "gmaw_fw.size.txt").string()));
+  std::map<std::string, long> values;
+  std::string key;
+  long value = 0;
+  std::string line;
+  while (std::getline(sizes, line)) {
+    std::istringstream fields(line);
+    if (fields >> key >> value) values[key] = value;
+  }
+  EXPECT_GT(values["flash_bytes"], 0);
+  EXPECT_LE(values["flash_bytes"], 32 * 1024);
+  EXPECT_LE(values["ram_bytes"], 8 * 1024);
+}
+
+TEST(PipelineOnTheSampleLog, TracksTheSpecifiedRampsInTheSwitchedClosedLoop) {
+  const JsonDocument metrics = JsonDocument::Load((kOut / "metrics.json").string());
+  metrics.root().RequireSchema("gmaw-pipeline-metrics/1");
+  const JsonNode closed = metrics.root().At("closed_loop_sim");
+  EXPECT_NEAR(closed.At("didt_sc_A_per_ms").Number(), 60.0, kDidtTolerance * 60.0);
+  EXPECT_NEAR(closed.At("didt_arc_A_per_ms").Number(), 20.0, kDidtTolerance * 20.0);
+  EXPECT_GT(closed.At("cycles").Integer(), 10);
+}
+
+TEST(PipelineOnTheSampleLog, ReportsEveryStepWithItsFigures) {
+  const std::string report = ReadFile((kOut / "report.html").string());
+  std::size_t figures = 0;
+  for (std::size_t at = report.find("<img class=\"plot\""); at != std::string::npos;
+       at = report.find("<img class=\"plot\"", at + 1)) {
+    ++figures;
+  }
+  // Measured vs model (2), residuals, root loci and responses per phase,
+  // closed-loop traces, robustness: at least eight.
+  EXPECT_GE(figures, 8u);
+  for (const char* section : {"The weld logs", "The identified model", "Id_results",
+                              "The controller design", "Weld performance", "The firmware"}) {
+    EXPECT_NE(report.find(section), std::string::npos) << section;
+  }
+}
+#endif
+
+}  // namespace
+}  // namespace gmaw

@@ -1,0 +1,116 @@
+// gmaw-sim --design: the closed loop from the command line, with the
+// controller table read from design.json's $.controller.
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "gmaw/design/controller_config.h"
+#include "gmaw/core/file_io.h"
+#include "gmaw/core/json_file.h"
+#include "gmaw/log/weld_log.h"
+#include "testing/parse_tool_options.h"
+#include "testing/scratch_dir.h"
+#include "gmaw_sim_cli.h"
+
+namespace gmaw {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kData = std::string(GMAW_SOURCE_DIR) + "/data/";
+const std::string kModel = kData + "model-paper.json";
+
+SimToolOptions Parse(std::vector<std::string> args) {
+  return testing::ParseToolOptions<SimToolOptions>("gmaw-sim", AddSimOptions, std::move(args));
+}
+
+int RunTool(const std::string& arguments) {
+  return testing::RunShell("'" + testing::BinDir() + "/gmaw-sim' " + arguments +
+                           " > /dev/null 2>&1");
+}
+
+class ClosedLoopSimTool : public testing::ScratchDirTest {
+ protected:
+  ClosedLoopSimTool() : ScratchDirTest("gmaw-sim-design") {}
+
+  void SetUp() override {
+    ScratchDirTest::SetUp();
+    // The part of a design.json that gmaw-sim reads: the paper's 10 %
+    // gains under the paper's spec.
+    table_ = MakeControllerConfig(ReadGainsFile(kData + "gains-paper-10pct.json"),
+                                  ReadControlSpec(kData + "spec-paper.json"));
+    nlohmann::ordered_json design;
+    design["schema"] = "gmaw-design/1";
+    design["controller"] = ControllerConfigToJson(table_);
+    WriteFileAtomically(Path("design.json"), DumpJson(design));
+  }
+
+  ControllerConfig table_;
+};
+
+TEST_F(ClosedLoopSimTool, DesignAndEWAreTheTwoWaysToDriveTheSourceAndOnlyOneIsAllowed) {
+  const std::string design = Path("design.json");
+  EXPECT_EQ(Parse({"--model", kModel, "--design", design, "-o", "x.csv"}).design_path, design);
+  EXPECT_THROW(Parse({"--model", kModel, "--design", design, "--e-w-V", "21.1", "-o", "x.csv"}),
+               CLI::ParseError);
+  EXPECT_THROW(Parse({"--model", kModel, "-o", "x.csv"}), CLI::ParseError);
+  EXPECT_THROW(Parse({"--model", kModel, "--design", Path("none.json"), "-o", "x.csv"}),
+               CLI::ParseError);
+}
+
+TEST_F(ClosedLoopSimTool, WritesTheClosedLoopLogAtTheRequestedRateWithItsRecord) {
+  SimToolOptions options =
+      Parse({"--model", kModel, "--design", Path("design.json"), "--duration-s", "0.1",
+             "--rate-Hz", "50000", "--truth", Path("record.json"), "-o", Path("log.csv")});
+  EXPECT_EQ(RunSim(options), kExitOk);
+  const WeldLog log = ReadWeldLog(Path("log.csv"));
+  EXPECT_EQ(log.size(), 5000u);
+  EXPECT_EQ(log.Metadata("simulator"), "gmaw-sim (closed loop)");
+  EXPECT_EQ(log.Metadata("design_sha256"), Sha256OfFile(Path("design.json")));
+  const auto [low, high] = std::minmax_element(log.e_w_V.begin(), log.e_w_V.end());
+  EXPECT_GE(*low, table_.e_w_min_V);
+  EXPECT_LE(*high, table_.e_w_max_V);
+  const JsonDocument record = JsonDocument::Load(Path("record.json"));
+  EXPECT_NO_THROW(record.root().RequireSchema("gmaw-closed-loop/1"));
+  const ControllerConfig recorded = ControllerConfigFromJson(record.root().At("controller"));
+  EXPECT_EQ(std::memcmp(&recorded, &table_, sizeof recorded), 0);
+}
+
+TEST_F(ClosedLoopSimTool, ADesignWithoutAUsableControllerIsBadInputNamingItsPath) {
+  nlohmann::ordered_json design = JsonDocument::Load(Path("design.json")).json();
+  design["controller"].erase("sample_time_s");
+  WriteFileAtomically(Path("bad.json"), DumpJson(design));
+  SimToolOptions options =
+      Parse({"--model", kModel, "--design", Path("bad.json"), "-o", Path("log.csv")});
+  try {
+    RunSim(options);
+    FAIL() << "a design without a sample time was accepted";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("$.controller.sample_time_s: missing"));
+  }
+  EXPECT_FALSE(std::filesystem::exists(Path("log.csv")));
+  WriteFileAtomically(Path("gains.json"), ReadFile(kData + "gains-paper-5pct.json"));
+  EXPECT_EQ(RunTool("--model '" + kModel + "' --design '" + Path("gains.json") + "' -o '" +
+                    Path("log.csv") + "'"),
+            kExitBadInput);
+}
+
+TEST_F(ClosedLoopSimTool, ALogRateThatDoesNotDivideTheControlRateIsBadUsage) {
+  EXPECT_EQ(RunTool("--model '" + kModel + "' --design '" + Path("design.json") +
+                    "' --duration-s 0.05 --rate-Hz 30000 -o '" + Path("log.csv") + "'"),
+            kExitBadInput);
+  EXPECT_EQ(RunTool("--model '" + kModel + "' --design '" + Path("design.json") +
+                    "' --duration-s 0.05 -o '" + Path("log.csv") + "'"),
+            kExitOk);
+}
+
+}  // namespace
+}  // namespace gmaw
