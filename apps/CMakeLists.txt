@@ -23,3 +23,26 @@ foreach(tool metrics sim ident design codegen pipeline)
     install(TARGETS gmaw-${tool})
   endif()
 endforeach()
+
+# Man pages made from each tool's --help and --version (help2man), and the
+# formats, installed beside the tools.
+find_program(GMAW_HELP2MAN help2man)
+if(GMAW_HELP2MAN)
+  set(man_pages "")
+  foreach(tool metrics sim ident design codegen pipeline)
+    set(page ${CMAKE_CURRENT_BINARY_DIR}/man/gmaw-${tool}.1)
+    add_custom_command(OUTPUT ${page}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/man
+      COMMAND ${GMAW_HELP2MAN} --no-info --no-discard-stderr
+              --name "gmaw-${tool}, of gmaw: current control of GMAW welding power sources"
+              --output ${page} $<TARGET_FILE:gmaw-${tool}>
+      DEPENDS gmaw-${tool}
+      COMMENT "man page of gmaw-${tool}")
+    list(APPEND man_pages ${page})
+  endforeach()
+  add_custom_target(gmaw_man_pages ALL DEPENDS ${man_pages})
+  install(FILES ${man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()
+install(FILES ${PROJECT_SOURCE_DIR}/docs/INTERFACES.md ${PROJECT_SOURCE_DIR}/docs/ARCHITECTURE.md
+              ${PROJECT_SOURCE_DIR}/README.md
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})

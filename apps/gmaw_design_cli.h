@@ -6,8 +6,9 @@
 // discrete time as the firmware runs it and in the switched closed loop,
 // and writes design.json (design_command.h); or judges given gains the
 // same way. Exit status: 0 done; 2 bad usage or input (the file and JSON
-// path named); 3 the design or the given gains miss the spec (design.json
-// is written all the same, with meets_spec false), unless --allow-miss.
+// path named); 3 the design or the given gains miss the spec (nothing is
+// written: the previous design.json and report stay as they were), unless
+// --allow-miss, which writes the design with meets_spec false.
 
 #include <iostream>
 
@@ -45,7 +46,7 @@ inline void AddDesignOptions(CLI::App& app, DesignToolOptions& options) {
       ->needs(evaluate);
   app.add_option("--report", c.report_path, "also write an HTML report with the figures");
   app.add_flag("--allow-miss", options.allow_miss,
-               "exit 0 even if the design (or the given gains) misses the spec");
+               "write the design and exit 0 even if it (or the given gains) misses the spec");
   app.add_flag("--no-robustness", [&c](std::int64_t) { c.design.assess_robustness = false; },
                "skip the Monte Carlo over perturbed models");
 }
@@ -54,13 +55,14 @@ inline int DesignExitStatus(const DesignCommandResult& result, bool allow_miss) 
   return result.design.meets_spec || allow_miss ? kExitOk : kExitUnusableResult;
 }
 
-inline int RunDesign(const DesignToolOptions& options) {
+inline int RunDesign(DesignToolOptions options) {
+  options.command.allow_miss = options.allow_miss;
   const DesignCommandResult result = RunDesignCommand(options.command, std::cout);
   const int status = DesignExitStatus(result, options.allow_miss);
   if (status != kExitOk) {
     std::cerr << "gmaw-design: result not usable: the "
               << (options.command.evaluating() ? "given gains miss" : "design misses")
-              << " the spec (meets_spec false)\n";
+              << " the spec (meets_spec false); nothing written\n";
   }
   return status;
 }

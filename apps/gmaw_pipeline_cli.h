@@ -1,5 +1,5 @@
 #pragma once
-// gmaw-pipeline [LOG...] [--known L_H=1.8e-4,RL_ohm=0.016] [--spec S.json]
+// gmaw-pipeline [LOG... --known L_H=1.8e-4,RL_ohm=0.016] [--spec S.json]
 //               [--firmware DIR] [-o OUT] [--allow-miss] [--quiet]
 //
 // The main job: identify, design, generate the gain table, rebuild the
@@ -33,12 +33,13 @@ inline void AddPipelineOptions(CLI::App& app, PipelineCommandOptions& options) {
   app.add_option("LOG", options.pipeline.log_paths, "weld logs (CSV) with t, e_w, i_w, u_arc")
       ->check(CLI::ExistingFile);
   app.add_option("--known", options.known,
-                 "the source's L and R_L, default L_H=1.8e-4,RL_ohm=0.016 (the paper's)");
+                 "the source's L and R_L (with its cable), e.g. L_H=1.8e-4,RL_ohm=0.016: "
+                 "required with your own logs (the sample log's are its model's)");
   app.add_option("--spec", options.pipeline.spec_path, "spec.json (default: data/spec-paper.json)")
       ->check(CLI::ExistingFile);
   app.add_option("--firmware", options.pipeline.firmware_dir,
-                 "firmware tree to write the gain table into and build (default: the shipped "
-                 "firmware_template)")
+                 "firmware tree to write the gain table into and build (default: this source "
+                 "tree's firmware_template; installed: a copy of the template in OUT/firmware)")
       ->check(CLI::ExistingDirectory);
   app.add_option("-o,--output", options.pipeline.output_dir, "output folder")
       ->capture_default_str();

@@ -8,7 +8,7 @@ packages=(
   libceres-dev libeigen3-dev libnlopt-cxx-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev libfast-float-dev libssl-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
-  qemu-system-arm gnuplot-nox chromium chromium-driver python3-numpy python3-scipy
+  qemu-system-arm gnuplot-nox help2man chromium chromium-driver python3-numpy python3-scipy
 )
 
 missing=()

@@ -21,7 +21,14 @@ for file in data/openloop-paper.csv data/spec-paper.json firmware_template/templ
   [[ -s $share/$file ]] || fail "$share/$file not installed"
 done
 
+for tool in gmaw-metrics gmaw-sim gmaw-ident gmaw-design gmaw-codegen gmaw-pipeline; do
+  grep -q "^.TH" "$prefix/share/man/man1/$tool.1" || fail "no man page for $tool"
+done
+[[ -s $prefix/share/doc/gmaw/INTERFACES.md ]] || fail "docs/INTERFACES.md is not installed"
+
 # No LOG, spec or firmware given: the installed defaults, from another folder.
+installed_header_before=$out/installed-header-before.hpp
+cp "$share/firmware_template/generated/gain_table.hpp" "$installed_header_before"
 cd "$out"
 gmaw-pipeline --quiet -o out
 for file in model.json design.json gain_table.hpp gmaw_fw.elf gmaw_fw.bin gmaw_fw.hex metrics.json report.html; do
@@ -29,6 +36,15 @@ for file in model.json design.json gain_table.hpp gmaw_fw.elf gmaw_fw.bin gmaw_f
 done
 grep -q "$share/data/openloop-paper.csv" out/model.json ||
   fail "out/model.json was not fitted to the installed sample log $share/data/openloop-paper.csv"
-cmp -s out/gain_table.hpp "$share/firmware_template/generated/gain_table.hpp" ||
-  fail "the installed firmware template does not hold the gain table the pipeline generated"
+# Package data is never written: the firmware it built is the output
+# folder's own copy of the template.
+cmp -s "$share/firmware_template/generated/gain_table.hpp" "$installed_header_before" ||
+  fail "the pipeline wrote into the installed firmware template $share/firmware_template"
+cmp -s out/gain_table.hpp out/firmware/generated/gain_table.hpp ||
+  fail "out/firmware does not hold the gain table the pipeline generated"
+# With the user's own logs, the source's L and R_L must be given.
+status=0
+gmaw-pipeline --quiet -o out-no-known "$share/data/openloop-paper.csv" 2>no-known.txt || status=$?
+[[ $status -eq 2 ]] || fail "a log without --known gave exit $status, not 2"
+grep -q -- "--known" no-known.txt || fail "the refusal does not say to give --known"
 echo "installed into $prefix; the pipeline ran on $share/data/openloop-paper.csv"

@@ -11,6 +11,8 @@
 #include "gmaw/controller/switched_current_controller.h"
 #include "gmaw/design/controller_config.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
+#include "gmaw/core/output_manifest.h"
 #include "gmaw/core/json_file.h"
 #include "gmaw/log/phase_segmentation.h"
 #include "gmaw/model/switched_plant.h"
@@ -560,6 +562,12 @@ ClosedLoopSimulation SimulateClosedLoopToFiles(const std::string& model_path,
                                                const ClosedLoopOptions& options,
                                                const std::string& log_path,
                                                const std::string& record_path) {
+  // The outputs are checked before any work: neither may be an input.
+  OutputFiles outputs({model_path, design_path});
+  outputs.Declare(log_path);
+  if (!record_path.empty()) outputs.Declare(record_path);
+  CheckAgainstOutputManifest(model_path);
+  CheckAgainstOutputManifest(design_path);
   const CircuitModel model = ReadCircuitModel(model_path);
   const JsonDocument design = JsonDocument::Load(design_path);
   design.root().RequireSchema("gmaw-design/1");
@@ -568,13 +576,12 @@ ClosedLoopSimulation SimulateClosedLoopToFiles(const std::string& model_path,
   with_sources.metadata.emplace_back("model_sha256", Sha256OfFile(model_path));
   with_sources.metadata.emplace_back("design_sha256", design.sha256());
   ClosedLoopSimulation simulation = SimulateClosedLoop(model, controller, with_sources);
-  const std::string log_text = FormatWeldLog(simulation.log);
-  const std::string record_text =
-      record_path.empty()
-          ? std::string()
-          : DumpJson(ClosedLoopRecordToJson(model, controller, with_sources, simulation));
-  WriteFileAtomically(log_path, log_text);
-  if (!record_path.empty()) WriteFileAtomically(record_path, record_text);
+  outputs.Stage(log_path, FormatWeldLog(simulation.log));
+  if (!record_path.empty()) {
+    outputs.Stage(record_path,
+                  DumpJson(ClosedLoopRecordToJson(model, controller, with_sources, simulation)));
+  }
+  outputs.Commit();
   simulation.log.path = log_path;
   return simulation;
 }

@@ -6,7 +6,9 @@
 #include "gmaw/design/design_report.h"
 #include "gmaw/core/errors.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
+#include "gmaw/core/output_manifest.h"
 
 namespace gmaw {
 
@@ -24,11 +26,22 @@ void DesignCommandOptions::Validate() const {
 DesignCommandResult RunDesignCommand(const DesignCommandOptions& options,
                                      std::ostream& out) {
   options.Validate();
+  // The outputs are checked before any work: none may be an input.
+  std::vector<std::string> inputs = {options.model_path, options.spec_path};
+  if (options.evaluating()) inputs.push_back(options.evaluate_path);
+  OutputFiles outputs(inputs);
+  if (!options.evaluating()) outputs.Declare(options.output_path);
+  if (!options.report_path.empty()) outputs.Declare(options.report_path);
   DesignCommandResult result;
   DesignSources& sources = result.sources;
+  // A model or gains file from a pipeline's output folder must be of the
+  // run the folder's manifest lists (output_manifest.h).
+  CheckAgainstOutputManifest(options.model_path);
+  if (options.evaluating()) CheckAgainstOutputManifest(options.evaluate_path);
   const CircuitModel model = ReadCircuitModel(options.model_path);
   const ControlSpec spec = ReadControlSpec(options.spec_path);
-  sources.model_path = options.model_path;
+  sources.model_path =
+      options.recorded_model_path.empty() ? options.model_path : options.recorded_model_path;
   sources.model_sha256 = Sha256OfFile(options.model_path);
   sources.spec_path = options.spec_path;
   sources.spec_sha256 = Sha256OfFile(options.spec_path);
@@ -43,13 +56,16 @@ DesignCommandResult RunDesignCommand(const DesignCommandOptions& options,
                       : DesignController(model, spec, options.design);
   const ControllerDesign& design = result.design;
   // Everything is formatted (the report's figures drawn) before anything
-  // is written, so that a failure leaves the previous outputs as they were.
+  // is written, so that a failure leaves the previous outputs as they were;
+  // a design that misses its spec is a failure too, unless allowed.
   const std::string report =
       options.report_path.empty() ? "" : DesignReport(design, sources).Render();
   if (!options.evaluating()) {
-    WriteFileAtomically(options.output_path, DumpJson(DesignToJson(design, sources)));
+    outputs.Stage(options.output_path, DumpJson(DesignToJson(design, sources)));
   }
-  if (!options.report_path.empty()) WriteFileAtomically(options.report_path, report);
+  if (!options.report_path.empty()) outputs.Stage(options.report_path, report);
+  result.outputs_written = design.meets_spec || options.allow_miss;
+  if (result.outputs_written) outputs.Commit();
   if (options.evaluating() && options.json) {
     out << DumpJson(EvaluationToJson(design, sources));
   } else {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
 
 namespace gmaw {

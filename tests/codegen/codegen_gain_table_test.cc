@@ -18,6 +18,7 @@
 #include "golden/gain_table-fixture-paper-5pct.hpp"
 #include "gmaw/core/errors.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
 
 namespace gmaw {

@@ -16,6 +16,7 @@
 #include "gmaw/codegen/gain_table_codegen.h"
 #include "gmaw/codegen/version.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
 
 namespace gmaw {

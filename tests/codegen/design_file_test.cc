@@ -13,6 +13,7 @@
 #include "gmaw/design/controller_config.h"
 #include "gmaw/core/errors.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
 #include "testing/scratch_dir.h"
 

@@ -78,7 +78,7 @@ TEST(Polynomial, RefusesCoefficientsThatAreNotFinite) {
 }
 
 TEST(PlantTransferFunction, GivesTheShortCircuitPolesTheReferenceQuotesForTwoFarads) {
-  // reference/README.md: C = 2000 mF read literally puts the poles of (29)
+  // README.md ("Where the paper is ambiguous"): C = 2000 mF read literally puts the poles of (29)
   // near -97 +/- 23j rad/s.
   const std::vector<Complex> poles =
       SortedByReal(PlantTransferFunction(CircuitModel{}, Phase::kShortCircuit).Poles());

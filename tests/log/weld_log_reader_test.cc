@@ -12,6 +12,7 @@
 
 #include "gmaw/core/errors.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/core/random.h"
 #include "gmaw/log/weld_log.h"
 

@@ -5,6 +5,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <csignal>
+#include <cstdlib>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <sstream>
 
@@ -65,6 +68,7 @@ struct EarlierRun {
   PipelineOptions Options(const std::string& log) const {
     PipelineOptions options;
     options.log_paths = {log};
+    options.known = SourceParameters{.L_H = 1.8e-4, .RL_ohm = 0.016};
     options.output_dir = output.string();
     options.firmware_dir = firmware.string();
     options.quiet = true;
@@ -127,6 +131,70 @@ TEST(PipelineFailures, ASpecNoGainCanMeetStopsAtTheDesignWithExit3AndChangesNoth
   earlier.ExpectUntouched();
 }
 
+TEST(PipelineFailures, AnOutputFolderThatIsAFileIsBadInputBeforeAnyWork) {
+  ScratchDir scratch;
+  const EarlierRun earlier(scratch.path());
+  WriteText(scratch.path() / "not-a-folder", "a file\n");
+  PipelineOptions options = earlier.Options((kSourceDir / "data" / "openloop-paper.csv").string());
+  options.output_dir = (scratch.path() / "not-a-folder").string();
+  std::ostringstream progress;
+  EXPECT_THROW(RunPipeline(options, progress), InputError);
+  EXPECT_EQ(ReadFile((scratch.path() / "not-a-folder").string()), "a file\n");
+  earlier.ExpectUntouched();
+}
+
+TEST(PipelineFailures, ALogNamedLikeOneOfItsOutputsIsRefusedBeforeAnyWork) {
+  ScratchDir scratch;
+  const EarlierRun earlier(scratch.path());
+  const std::string log = (earlier.output / "openloop-sim.csv").string();
+  const std::string sample = ReadFile((kSourceDir / "data" / "openloop-paper.csv").string());
+  WriteText(log, sample);
+  std::ostringstream progress;
+  try {
+    RunPipeline(earlier.Options(log), progress);
+    ADD_FAILURE() << "the pipeline would have replaced its input log";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("also an input"), std::string::npos) << error.what();
+  }
+  EXPECT_EQ(ReadFile(log), sample);
+  earlier.ExpectUntouched();
+}
+
+TEST(PipelineFailures, SigintLeavesNoStagingFolderBehind) {
+  ScratchDir scratch;
+  const fs::path out = scratch.path() / "out";
+  fs::create_directories(out);
+  const std::string tool = std::string(std::getenv("GMAW_BIN_DIR") != nullptr
+                                           ? std::getenv("GMAW_BIN_DIR")
+                                           : GMAW_BINARY_DIR "/apps") +
+                           "/gmaw-pipeline";
+  fs::copy(kSourceDir / "firmware_template", scratch.path() / "firmware",
+           fs::copy_options::recursive);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string firmware = (scratch.path() / "firmware").string();
+    const std::string output = out.string();
+    const std::string known = "L_H=1.8e-4,RL_ohm=0.016";
+    ::execl(tool.c_str(), tool.c_str(), "--known", known.c_str(), "--firmware", firmware.c_str(),
+            "-o", output.c_str(), "--quiet", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Long enough for the staging folder and, on most machines, the firmware
+  // build to have started; whatever the run had reached, nothing may stay.
+  for (int waited_ms = 0; waited_ms < 3000 && !HasStagingLeft(out); waited_ms += 10) {
+    ::usleep(10000);
+  }
+  ::usleep(500000);
+  ::kill(child, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  if (WIFSIGNALED(status)) {
+    EXPECT_EQ(WTERMSIG(status), SIGINT);
+  }
+  EXPECT_FALSE(HasStagingLeft(out));
+}
+
 #ifdef GMAW_PIPELINE_SAMPLE_DIR
 // The fixture pipeline_sample_run (tests/run_pipeline_sample.sh) ran the main
 // job on data/openloop-paper.csv into this folder.
@@ -151,6 +219,18 @@ TEST(PipelineOnTheSampleLog, WritesEveryOutputAndLeavesNoStagingBehind) {
     EXPECT_GT(fs::file_size(kOut / name), 0u) << name;
   }
   EXPECT_FALSE(HasStagingLeft(kOut));
+}
+
+TEST(PipelineOnTheSampleLog, TheManifestSaysTheRunIsCompleteAndHoldsEveryOutputsHash) {
+  const JsonDocument manifest = JsonDocument::Load((kOut / "manifest.json").string());
+  EXPECT_EQ(manifest.root().At("schema").String(), "gmaw-manifest/1");
+  EXPECT_EQ(manifest.root().At("state").String(), "complete");
+  std::size_t listed = 0;
+  for (const auto& [name, sha256] : manifest.root().json().at("files").items()) {
+    EXPECT_EQ(sha256.get<std::string>(), Sha256OfFile((kOut / name).string())) << name;
+    ++listed;
+  }
+  EXPECT_EQ(listed, 12u);
 }
 
 TEST(PipelineOnTheSampleLog, IdentifiesTheModelTheSampleWasSimulatedFrom) {

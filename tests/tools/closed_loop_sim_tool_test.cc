@@ -14,6 +14,7 @@
 
 #include "gmaw/design/controller_config.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
 #include "gmaw/log/weld_log.h"
 #include "testing/parse_tool_options.h"

@@ -17,6 +17,7 @@
 
 #include "gmaw/codegen/version.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
 #include "testing/parse_tool_options.h"
 #include "testing/scratch_dir.h"

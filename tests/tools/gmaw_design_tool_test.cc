@@ -8,6 +8,7 @@
 #include <string>
 
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
 #include "testing/scratch_dir.h"
 
@@ -75,18 +76,44 @@ TEST_F(GmawDesignTool, ExitsTwoOnASpecInOtherUnits) {
   EXPECT_FALSE(std::filesystem::exists(Path("design.json")));
 }
 
-TEST_F(GmawDesignTool, WritesAMissedDesignMarkedSoAndExitsThree) {
+TEST_F(GmawDesignTool, AMissedDesignExitsThreeWritingNothingUnlessAllowed) {
   // A microsecond: beyond any rate the search may name.
   const std::string spec =
       Edited("spec-paper.json", "\"settling_time_s\": 125e-6", "\"settling_time_s\": 1e-6");
-  EXPECT_EQ(Run("--model '" + kData + "model-paper.json' --spec '" + spec +
-                "' --no-robustness -o '" + Path("design.json") + "'"),
-            3);
+  WriteFileAtomically(Path("design.json"), "previous\n");
+  WriteFileAtomically(Path("report.html"), "previous report\n");
+  const std::string design = "--model '" + kData + "model-paper.json' --spec '" + spec +
+                             "' --no-robustness -o '" + Path("design.json") + "' --report '" +
+                             Path("report.html") + "'";
+  EXPECT_EQ(Run(design), 3);
+  EXPECT_NE(Stderr().find("not usable"), std::string::npos) << Stderr();
+  EXPECT_EQ(ReadFile(Path("design.json")), "previous\n");
+  EXPECT_EQ(ReadFile(Path("report.html")), "previous report\n");
+
+  EXPECT_EQ(Run(design + " --allow-miss"), 0) << Stderr();
   const JsonDocument doc = JsonDocument::Load(Path("design.json"));
   EXPECT_FALSE(doc.json().at("meets_spec").get<bool>());
   EXPECT_FALSE(doc.json().at("short_circuit").at("meets_spec").get<bool>());
   EXPECT_TRUE(doc.json().at("short_circuit").contains("fastest_settling_time_s"));
-  EXPECT_NE(Stderr().find("not usable"), std::string::npos) << Stderr();
+}
+
+TEST_F(GmawDesignTool, AReportThatCannotBeWrittenLeavesTheDesignAsItWas) {
+  WriteFileAtomically(Path("design.json"), "previous\n");
+  EXPECT_EQ(Run(kPaper + " -o '" + Path("design.json") + "' --report '" +
+                Path("missing-dir/r.html") + "'"),
+            2);
+  EXPECT_NE(Stderr().find("missing-dir"), std::string::npos) << Stderr();
+  EXPECT_EQ(ReadFile(Path("design.json")), "previous\n");
+}
+
+TEST_F(GmawDesignTool, RefusesAnOutputThatIsItsModelBeforeAnyWork) {
+  const std::string model = Path("model.json");
+  WriteFileAtomically(model, ReadFile(kData + "model-paper.json"));
+  EXPECT_EQ(Run("--model '" + model + "' --spec '" + kData + "spec-paper.json' -o '" + model +
+                "'"),
+            2);
+  EXPECT_NE(Stderr().find("also an input"), std::string::npos) << Stderr();
+  EXPECT_EQ(ReadFile(model), ReadFile(kData + "model-paper.json"));
 }
 
 TEST_F(GmawDesignTool, EvaluatesThePapersGainsAsJsonAndExitsThreeUnlessAMissIsAllowed) {

@@ -13,6 +13,7 @@
 
 #include "gmaw/model/circuit_model.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
 #include "gmaw/log/phase_segmentation.h"
 #include "gmaw/sim/process_simulator.h"
@@ -153,6 +154,22 @@ TEST_F(GmawIdentTool, AFailedRunLeavesThePreviousModelAsItWas) {
   EXPECT_EQ(outcome.status, 3);
   EXPECT_EQ(ReadFile(Path("m.json")), "previous model\n");
   EXPECT_EQ(ReadFile(Path("r.html")), "previous report\n");
+}
+
+TEST_F(GmawIdentTool, RefusesAnOutputThatIsOneOfItsLogsUnderAnyName) {
+  const std::string log = Path("log.csv");
+  WriteFileAtomically(log, ReadFile(kLog));
+  std::filesystem::create_hard_link(log, Path("same-log.csv"));
+  for (const std::string& output : {log, Path("same-log.csv")}) {
+    for (const std::string& option : {"-o '" + output + "'",
+                                      "-o '" + Path("m.json") + "' --report '" + output + "'"}) {
+      const Outcome outcome = Run("'" + log + "' " + kKnown + " " + option);
+      EXPECT_EQ(outcome.status, 2) << option;
+      EXPECT_THAT(outcome.output, HasSubstr("also an input")) << outcome.output;
+    }
+  }
+  EXPECT_EQ(ReadFile(log), ReadFile(kLog));
+  EXPECT_FALSE(std::filesystem::exists(Path("m.json")));
 }
 
 // An acquisition system's export: ';' between fields, decimal commas,

@@ -9,6 +9,7 @@
 #include "gmaw/codegen/version.h"
 #include "gmaw/core/errors.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 
 namespace gmaw {
 namespace {

@@ -3,6 +3,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cstring>
+#include <map>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -18,7 +22,10 @@
 #include "gmaw/design/control_spec.h"
 #include "gmaw/design/design_command.h"
 #include "gmaw/core/errors.h"
+#include "gmaw/model/circuit_model.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
+#include "gmaw/core/output_manifest.h"
 #include "gmaw/core/json_file.h"
 #include "gmaw/ident/identification_run.h"
 #include "gmaw/sim/process_simulator.h"
@@ -56,11 +63,28 @@ std::string DefaultDataDir() {
 
 void PipelineOptions::ApplyDefaults() {
   const fs::path data = DefaultDataDir();
-  if (log_paths.empty()) log_paths.push_back((data / "openloop-paper.csv").string());
+  if (log_paths.empty()) {
+    log_paths.push_back((data / "openloop-paper.csv").string());
+    if (!known) known = ReadCircuitModel((data / "model-paper.json").string()).known;
+  }
+  if (!known) {
+    throw InputError(
+        "the source's L and R_L are not given: the logs cannot tell them (identifying with "
+        "wrong ones fits a wrong model), so give them with --known L_H=...,RL_ohm=... (the "
+        "inductance and resistance of the source and its cable)");
+  }
   if (spec_path.empty()) spec_path = (data / "spec-paper.json").string();
   if (firmware_dir.empty()) {
     const fs::path installed = data.parent_path() / "firmware_template";
-    firmware_dir = fs::exists(installed / "templates") ? installed.string() : DefaultFirmwareDir();
+    const bool package_data =
+        fs::exists(installed / "templates") &&
+        fs::weakly_canonical(data) != fs::weakly_canonical(fs::path(GMAW_SOURCE_TREE_DIR) / "data");
+    if (package_data) {
+      firmware_template_dir = installed.string();
+      firmware_dir = (fs::path(output_dir) / "firmware").string();
+    } else {
+      firmware_dir = DefaultFirmwareDir();
+    }
   }
 }
 
@@ -69,8 +93,8 @@ bool PipelineOptions::IsValid(std::string* error) const {
   if (output_dir.empty()) reason = "no output folder given";
   else if (!(closed_loop_duration_s > 0 && std::isfinite(closed_loop_duration_s)))
     reason = "closed_loop_duration_s = " + std::to_string(closed_loop_duration_s) + " must be > 0";
-  else if (!(known.L_H > 0 && std::isfinite(known.L_H) && known.RL_ohm > 0 &&
-             std::isfinite(known.RL_ohm)))
+  else if (!known || !(known->L_H > 0 && std::isfinite(known->L_H) && known->RL_ohm > 0 &&
+                        std::isfinite(known->RL_ohm)))
     reason = "the known L_H and RL_ohm must be finite and positive";
   if (error != nullptr) *error = reason;
   return reason.empty();
@@ -83,16 +107,18 @@ namespace {
 class Staging {
  public:
   explicit Staging(const fs::path& output_dir) {
-    fs::create_directories(output_dir);
     std::string pattern = (output_dir / ".staging-XXXXXX").string();
     if (::mkdtemp(pattern.data()) == nullptr) {
-      throw InputError(output_dir.string() + ": cannot create a staging folder");
+      throw InputError(output_dir.string() + ": cannot create a staging folder: " +
+                       std::strerror(errno));
     }
     path_ = pattern;
+    RemoveOnSignal(path_.string());  // SIGINT or SIGTERM leaves no staging behind
   }
   ~Staging() {
     std::error_code ignored;
     fs::remove_all(path_, ignored);
+    ForgetOnSignal(path_.string());
   }
   Staging(const Staging&) = delete;
   Staging& operator=(const Staging&) = delete;
@@ -102,6 +128,58 @@ class Staging {
  private:
   fs::path path_;
 };
+
+// Every file a run puts in the output folder, besides manifest.json.
+constexpr std::array<const char*, 12> kOutputNames = {
+    "closedloop-sim.csv", "design.json",  "gain_table.hpp",   "gmaw_fw.bin",
+    "gmaw_fw.elf",        "gmaw_fw.hex",  "gmaw_fw.map",      "gmaw_fw.size.txt",
+    "metrics.json",       "model.json",   "openloop-sim.csv", "report.html"};
+
+// The output folder, made if missing; refused if it is a file, or if any
+// output the run would write there (or into the firmware tree) is one of
+// its inputs: checked before any work (output_files.h's rules).
+void CheckOutputs(const PipelineOptions& options) {
+  const fs::path output_dir(options.output_dir);
+  std::error_code error;
+  if (fs::exists(output_dir, error) && !fs::is_directory(output_dir, error)) {
+    throw InputError(options.output_dir + ": the output folder is a file; give a folder (-o DIR)");
+  }
+  fs::create_directories(output_dir, error);
+  if (error) {
+    throw InputError(options.output_dir + ": cannot make the output folder: " + error.message());
+  }
+  std::vector<std::string> inputs = options.log_paths;
+  inputs.push_back(options.spec_path);
+  OutputFiles outputs(inputs);
+  for (const char* name : kOutputNames) outputs.Declare((output_dir / name).string());
+  outputs.Declare((output_dir / kManifestFileName).string());
+  if (options.firmware_template_dir.empty()) {
+    outputs.Declare(GainTableHeaderPath(options.firmware_dir));
+  }
+}
+
+// Puts the staged files in place as one set (output_manifest.h): the
+// manifest says "committing" while the files are renamed, "complete" after.
+std::vector<std::string> CommitOutputs(const fs::path& staging, const fs::path& output_dir) {
+  std::map<std::string, std::string> files;
+  for (const char* name : kOutputNames) {
+    const fs::path staged = staging / name;
+    if (!fs::is_regular_file(staged)) {
+      throw std::logic_error("pipeline: the run made no " + std::string(name));
+    }
+    files[name] = Sha256OfFile(staged.string());
+  }
+  WriteOutputManifest(output_dir.string(), files, /*complete=*/false);
+  std::vector<std::string> outputs;
+  for (const auto& [name, sha256] : files) {
+    const fs::path target = output_dir / name;
+    fs::rename(staging / name, target);
+    outputs.push_back(target.string());
+  }
+  WriteOutputManifest(output_dir.string(), files, /*complete=*/true);
+  outputs.push_back((output_dir / kManifestFileName).string());
+  return outputs;
+}
 
 double MeanSourceVoltage_V(const std::vector<WeldLog>& logs) {
   double sum = 0;
@@ -122,6 +200,7 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
   const auto start = std::chrono::steady_clock::now();
   PipelineSummary summary;
   const fs::path output_dir(options.output_dir);
+  CheckOutputs(options);
   Staging staging(output_dir);
   PipelineRun run;
   run.options = options;
@@ -173,7 +252,7 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
            [&] {
              IdentificationRequest request;
              request.log_paths = options.log_paths;
-             request.known = options.known;
+             request.known = *options.known;
              request.read = options.log_options;
              request.model_path = staging.File("model.json");
              run.identification = RunIdentification(request);
@@ -188,7 +267,9 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
       step("design",
            [&] {
              DesignCommandOptions design;
+             design.allow_miss = options.allow_miss;
              design.model_path = staging.File("model.json");
+             design.recorded_model_path = "model.json";
              design.spec_path = options.spec_path;
              design.output_path = staging.File("design.json");
              std::ostringstream out;
@@ -204,7 +285,10 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
       step("codegen",
            [&] {
              run.staged_firmware = staging.File("firmware");
-             pipeline::CopyFirmwareTree(options.firmware_dir, run.staged_firmware);
+             pipeline::CopyFirmwareTree(options.firmware_template_dir.empty()
+                                            ? options.firmware_dir
+                                            : options.firmware_template_dir,
+                                        run.staged_firmware);
              CodegenOptions codegen;
              codegen.design_path = staging.File("design.json");
              codegen.firmware_dir = run.staged_firmware;
@@ -265,13 +349,14 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
   if (done) {
     // Everything is made: put it in place, then the new gain table into
     // the user's firmware tree.
-    for (const auto& entry : fs::directory_iterator(staging.path())) {
-      if (!entry.is_regular_file() || entry.path().extension() == ".log") continue;
-      const fs::path target = output_dir / entry.path().filename();
-      fs::rename(entry.path(), target);
-      summary.outputs.push_back(target.string());
+    summary.outputs = CommitOutputs(staging.path(), output_dir);
+    if (!options.firmware_template_dir.empty()) {
+      // An installed gmaw: the firmware it built, with its gain table, is
+      // the output folder's own copy, not the package's template.
+      std::error_code ignored;
+      fs::remove_all(options.firmware_dir, ignored);
+      pipeline::CopyFirmwareTree(run.staged_firmware, options.firmware_dir);
     }
-    std::sort(summary.outputs.begin(), summary.outputs.end());
     const std::string header = GainTableHeaderPath(options.firmware_dir);
     std::string previous;
     if (fs::exists(header)) previous = ReadFile(header);

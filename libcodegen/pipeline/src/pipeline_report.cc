@@ -6,6 +6,7 @@
 #include "gmaw/codegen/version.h"
 #include "gmaw/design/design_report.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/report/html_report.h"
 #include "gmaw/ident/identification_report.h"
 #include "gmaw/core/json_file.h"

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "gmaw/core/output_files.h"
 #include "gmaw/core/errors.h"
 
 extern char** environ;
@@ -29,14 +30,26 @@ int RunProgram(const std::vector<std::string>& argv, const std::string& log_path
                                    O_WRONLY | O_CREAT | O_APPEND, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  // A process group of its own, which a SIGINT or SIGTERM to the pipeline
+  // stops as a whole before the staging folder it builds in is removed.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
   pid_t pid = 0;
-  const int spawned = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
+  const int spawned = posix_spawnp(&pid, args[0], &actions, &attributes, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
   if (spawned != 0) return 127;
+  StopOnSignal(pid);
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return 127;
+    if (errno != EINTR) {
+      ForgetChildOnSignal(pid);
+      return 127;
+    }
   }
+  ForgetChildOnSignal(pid);
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }

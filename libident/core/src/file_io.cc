@@ -25,48 +25,6 @@ std::string FileLocation(const std::string& path, std::size_t line,
   return location;
 }
 
-void WriteFileAtomically(const std::string& path, std::string_view contents) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path directory =
-      target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::string pattern =
-      (directory / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
-  const int fd = ::mkstemp(pattern.data());
-  if (fd < 0) {
-    throw InputError(path + ": cannot create a temporary file in " +
-                     directory.string() + ": " + std::strerror(errno));
-  }
-  const char* data = contents.data();
-  std::size_t left = contents.size();
-  while (left > 0) {
-    const ssize_t written = ::write(fd, data, left);
-    if (written < 0) {
-      if (errno == EINTR) continue;
-      const std::string reason = std::strerror(errno);
-      ::close(fd);
-      ::unlink(pattern.c_str());
-      throw InputError(path + ": cannot write: " + reason);
-    }
-    data += written;
-    left -= static_cast<std::size_t>(written);
-  }
-  // The file gets the permissions a plain open would give it.
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string reason = std::strerror(errno);
-    ::unlink(pattern.c_str());
-    throw InputError(path + ": cannot write: " + reason);
-  }
-  if (std::rename(pattern.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    ::unlink(pattern.c_str());
-    throw InputError(path + ": cannot replace: " + reason);
-  }
-}
-
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));

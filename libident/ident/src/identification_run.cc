@@ -10,6 +10,7 @@
 
 #include "gmaw/core/errors.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/ident/identification_report.h"
 #include "gmaw/core/json_file.h"
 #include "gmaw/ident/model_file.h"
@@ -117,6 +118,12 @@ SourceParameters ParseKnownValues(std::string_view text) {
 }
 
 IdentificationResult RunIdentification(const IdentificationRequest& request) {
+  // The outputs are checked before any work: none may be one of the logs.
+  std::vector<std::string> inputs = request.log_paths;
+  inputs.insert(inputs.end(), request.validate_paths.begin(), request.validate_paths.end());
+  OutputFiles outputs(inputs);
+  outputs.Declare(request.model_path);
+  if (!request.report_path.empty()) outputs.Declare(request.report_path);
   CircuitModel check;
   check.known = request.known;
   try {
@@ -154,8 +161,9 @@ IdentificationResult RunIdentification(const IdentificationRequest& request) {
   if (!request.report_path.empty()) {
     report_text = IdentificationReport(result, logs, request.options).Render();
   }
-  WriteFileAtomically(request.model_path, model_text);
-  if (!request.report_path.empty()) WriteFileAtomically(request.report_path, report_text);
+  outputs.Stage(request.model_path, model_text);
+  if (!request.report_path.empty()) outputs.Stage(request.report_path, report_text);
+  outputs.Commit();
   return result;
 }
 

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/ident/identification_sensitivity.h"
 #include "gmaw/core/json_file.h"
 

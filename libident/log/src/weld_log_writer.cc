@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/log/weld_log.h"
 
 namespace gmaw {

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 
 namespace gmaw {
 namespace {

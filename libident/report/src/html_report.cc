@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 
 namespace gmaw {
 namespace {

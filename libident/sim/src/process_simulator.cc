@@ -8,6 +8,7 @@
 
 #include "gmaw/core/errors.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
 #include "gmaw/model/switched_plant.h"
 
@@ -268,24 +269,17 @@ ProcessSimulation SimulateProcessToFiles(const std::string& model_path,
                                          const ProcessSimulationOptions& options,
                                          const std::string& log_path,
                                          const std::string& truth_path) {
+  // The outputs are checked before any work: neither may be the model.
+  OutputFiles outputs({model_path});
+  outputs.Declare(log_path);
+  if (!truth_path.empty()) outputs.Declare(truth_path);
   const CircuitModel model = ReadCircuitModel(model_path);
   ProcessSimulationOptions with_source = options;
   with_source.metadata.emplace_back("model_sha256", Sha256OfFile(model_path));
   ProcessSimulation simulation = SimulateProcess(model, with_source);
-  const std::string log_text = FormatWeldLog(simulation.log);
-  const std::string truth_text =
-      truth_path.empty() ? std::string() : DumpJson(ProcessTruthToJson(simulation.truth));
-  // Each file is replaced atomically; a directory that is not there is the
-  // one failure between the two that can be foreseen, so it is checked
-  // before either is written.
-  for (const std::string& path : {log_path, truth_path}) {
-    const std::filesystem::path directory = std::filesystem::path(path).parent_path();
-    if (!path.empty() && !directory.empty() && !std::filesystem::is_directory(directory)) {
-      throw InputError(path + ": directory " + directory.string() + " does not exist");
-    }
-  }
-  WriteFileAtomically(log_path, log_text);
-  if (!truth_path.empty()) WriteFileAtomically(truth_path, truth_text);
+  outputs.Stage(log_path, FormatWeldLog(simulation.log));
+  if (!truth_path.empty()) outputs.Stage(truth_path, DumpJson(ProcessTruthToJson(simulation.truth)));
+  outputs.Commit();
   simulation.log.path = log_path;
   return simulation;
 }

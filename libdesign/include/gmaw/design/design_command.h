@@ -5,13 +5,15 @@
 //   gmaw-design --model M.json --spec S.json -o D.json [--report R.html]
 //   gmaw-design --model M.json --spec S.json --evaluate G.json [--json]
 //
-// Designing writes D.json (design_file.h) whether or not the design meets
-// its spec (a miss is recorded as meets_spec false), and the report if
-// asked. Evaluating judges the gains of G.json (gmaw-gains/1) the same way
-// and prints the verdict per phase, as text or, with --json, as a
-// gmaw-evaluation/1 document on the output stream. All inputs are read
-// and checked before anything is computed, and every output is formatted
-// (the report's figures drawn) before any is written, each atomically.
+// Designing writes D.json (design_file.h) and the report if asked, when
+// the design meets its spec; a design that misses it writes nothing (the
+// previous files stay as they were) unless allow_miss, which writes it
+// with meets_spec false. Evaluating judges the gains of G.json
+// (gmaw-gains/1) the same way and prints the verdict per phase, as text
+// or, with --json, as a gmaw-evaluation/1 document on the output stream.
+// The outputs are checked before anything is computed (output_files.h:
+// none may be an input), and every output is formatted (the report's
+// figures drawn) before all are committed together.
 
 #include <iosfwd>
 #include <string>
@@ -23,11 +25,13 @@ namespace gmaw {
 
 struct DesignCommandOptions {
   std::string model_path;
+  std::string recorded_model_path;  // the model's path as design.json records it ("": model_path)
   std::string spec_path;
   std::string output_path;    // -o: design.json (designing)
   std::string report_path;    // --report: HTML (optional)
   std::string evaluate_path;  // --evaluate: gains.json; evaluate instead
   bool json = false;          // --json: the evaluation as JSON
+  bool allow_miss = false;    // --allow-miss: write a design that misses its spec
   ControllerDesignOptions design;
 
   bool evaluating() const { return !evaluate_path.empty(); }
@@ -39,6 +43,7 @@ struct DesignCommandOptions {
 struct DesignCommandResult {
   ControllerDesign design;
   DesignSources sources;
+  bool outputs_written = false;  // false: a miss without allow_miss
 };
 
 // Reads the inputs (InputError with the file and JSON path of anything

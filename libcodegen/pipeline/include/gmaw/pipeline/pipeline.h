@@ -23,6 +23,7 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,9 +41,18 @@ std::string DefaultDataDir();
 struct PipelineOptions {
   std::vector<std::string> log_paths;  // default: <data>/openloop-paper.csv
   LogReadOptions log_options;          // --columns, --units
-  SourceParameters known;              // L and R_L of the source
+  // L and R_L of the source and its cable: the logs cannot tell them, so
+  // they are the user's to give with their own logs (ApplyDefaults throws
+  // InputError without them); the sample log's are its model's
+  // (<data>/model-paper.json).
+  std::optional<SourceParameters> known;
   std::string spec_path;               // default: <data>/spec-paper.json
-  std::string firmware_dir;            // default: DefaultFirmwareDir()
+  // The firmware tree the gain table is written into and built. Default:
+  // the source tree's firmware_template when run from a build tree; for an
+  // installed gmaw, whose share/gmaw is package data never written, a copy
+  // of the installed template in <output_dir>/firmware.
+  std::string firmware_dir;
+  std::string firmware_template_dir;  // set by ApplyDefaults when firmware_dir is such a copy
   std::string output_dir = "out";
   // The closed-loop verification: simulated seconds and seed.
   double closed_loop_duration_s = 1.0;
@@ -51,7 +61,8 @@ struct PipelineOptions {
   bool allow_miss = false;
   bool quiet = false;
 
-  // Fills the defaults that depend on where the data are.
+  // Fills the defaults that depend on where the data are; throws
+  // InputError when logs are given without the known L and R_L.
   void ApplyDefaults();
   // False, with the reason, for an empty output folder or non-positive
   // durations.

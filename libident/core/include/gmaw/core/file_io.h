@@ -1,18 +1,11 @@
 #pragma once
-// Files as the tools write them: whole or not at all. A tool that fails
-// leaves every output it would have replaced as it was (INTERFACES.md), so
-// every output goes to a temporary file beside its target and is renamed
-// over it only once complete.
+// Files as the tools read them, and their digests. How the tools write
+// their outputs (whole, together, or not at all) is output_files.h.
 
 #include <string>
 #include <string_view>
 
 namespace gmaw {
-
-// Writes `contents` to `path` atomically (temporary file in the same
-// directory, fsync, rename). Throws InputError naming the path on failure;
-// the previous file, if any, is then untouched.
-void WriteFileAtomically(const std::string& path, std::string_view contents);
 
 // The whole file as bytes. Throws InputError naming the path.
 std::string ReadFile(const std::string& path);
