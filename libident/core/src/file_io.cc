@@ -7,13 +7,12 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <unistd.h>
 #include <fcntl.h>
 #include <sys/stat.h>
 
 #include "gmaw/core/errors.h"
+#include "gmaw/core/input_file.h"
 
 namespace gmaw {
 
@@ -68,12 +67,17 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
 }
 
 std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": cannot read");
-  return std::move(contents).str();
+  InputFile file(path);  // refuses a FIFO, a device or a directory
+  std::string contents(file.size_bytes(), '\0');
+  std::size_t filled = 0;
+  while (true) {
+    if (filled == contents.size()) contents.resize(contents.size() + 4096);  // it grew
+    const std::size_t got = file.Read(contents.data() + filled, contents.size() - filled);
+    if (got == 0) break;
+    filled += got;
+  }
+  contents.resize(filled);
+  return contents;
 }
 
 std::string Sha256Hex(std::string_view bytes) {

@@ -14,7 +14,9 @@ namespace gmaw {
 // the previous file, if any, is then untouched.
 void WriteFileAtomically(const std::string& path, std::string_view contents);
 
-// The whole file as bytes. Throws InputError naming the path.
+// The whole file as bytes. Throws InputError naming the path, also for a
+// FIFO, a device or a directory, which it refuses without blocking
+// (input_file.h).
 std::string ReadFile(const std::string& path);
 
 // Lower-case hex SHA-256 of bytes, and of a file's contents.
