@@ -4,6 +4,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -27,6 +28,16 @@ using ::testing::StartsWith;
 // Unit conversions multiply by a power of ten that is not exact in binary
 // (1e-3, 1e-6): one rounding, so a few ulps of the value.
 constexpr double kUnitConversionTolerance = 1e-12;
+
+template <typename Read>
+std::string ErrorOfCall(const Read& read) {
+  try {
+    read();
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "(no error)";
+}
 
 std::string ErrorOf(std::string_view text, const LogReadOptions& options = {}) {
   try {
@@ -165,6 +176,64 @@ TEST(WeldLogReader, NamesLineAndColumnOfAMalformedNumber) {
               StartsWith("weld.csv:3:3: column 'i_w_A': expected a number, found 'abc'"));
   EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,,3\n"),
               StartsWith("weld.csv:3:3: column 'i_w_A': empty field"));
+}
+
+TEST(WeldLogReader, RefusesACellThatIsNotOneWholeNumberNamingLineAndColumn) {
+  // Each in the current's column, which begins at column 3 of line 3; the
+  // column named is where the cell stops being a number.
+  for (const char* cell : {"+-5", "-+5", "--5", "++5", "5-", "1e", "1e+", ".", "-", "+", "5x",
+                           "1.2.3", "1e5e3", "- 5", "0x10", "5 6"}) {
+    EXPECT_THAT(ErrorOf(std::string("t_s,i_w_A,u_arc_V\n0,1,2\n1,") + cell + ",3\n"),
+                AllOf(StartsWith("weld.csv:3:"), HasSubstr("column 'i_w_A': ")))
+        << cell;
+  }
+  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,+-5,3\n"),
+              StartsWith("weld.csv:3:3: column 'i_w_A': expected a number, found '+-5'"));
+  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,5-,3\n"),
+              StartsWith("weld.csv:3:4: column 'i_w_A': unexpected '-' in '5-'"));
+}
+
+TEST(WeldLogReader, ReadsASignOnceDigitsADecimalSeparatorAndAnExponent) {
+  const WeldLog log = ParseWeldLog(
+      "t_s,i_w_A,u_arc_V\n0,+5,-5\n1,.5,5.\n2,-1.5E-3,+2e+2\n3,12345678901234567890,-.25\n",
+      "weld.csv");
+  EXPECT_THAT(log.i_w_A, ElementsAre(5.0, 0.5, -1.5e-3, 12345678901234567890.0));
+  EXPECT_THAT(log.u_arc_V, ElementsAre(-5.0, 5.0, 200.0, -0.25));
+  const WeldLog comma = ParseWeldLog("t_s;i_w_A;u_arc_V\n0;+1,5;-2,5\n1;-,5;3\n", "weld.csv");
+  EXPECT_THAT(comma.i_w_A, ElementsAre(1.5, -0.5));
+  EXPECT_THAT(ErrorOf("t_s;i_w_A;u_arc_V\n0;+-1,5;2\n1;2;3\n"), StartsWith("weld.csv:2:3:"));
+}
+
+TEST(WeldLogReader, ReadsCrLfAndCrlfLineEndsAlike) {
+  const std::string lf = "# rig: bench 2\nt_s,i_w_A,u_arc_V\n0,1,2\n# moved\n1,3,4\n2,5,6\n";
+  const auto with_line_end = [&](const std::string& line_end) {
+    std::string text;
+    for (char c : lf) text += c == '\n' ? line_end : std::string(1, c);
+    return text;
+  };
+  const WeldLog expected = ParseWeldLog(lf, "weld.csv");
+  for (const std::string line_end : {"\r", "\r\n"}) {
+    const std::string text = with_line_end(line_end);
+    const WeldLog whole = ParseWeldLog(text, "weld.csv");
+    EXPECT_EQ(whole.metadata, expected.metadata);
+    EXPECT_EQ(whole.time_s, expected.time_s);
+    EXPECT_EQ(whole.i_w_A, expected.i_w_A);
+    EXPECT_EQ(whole.u_arc_V, expected.u_arc_V);
+    // Fed a byte at a time, a CR that ends a piece may be half a CRLF.
+    WeldLogStreamReader reader("weld.csv");
+    std::string pending;
+    for (std::size_t k = 0; k < text.size(); ++k) {
+      pending += text[k];
+      pending.erase(0, reader.Feed(pending, k + 1 == text.size()));
+    }
+    EXPECT_EQ(reader.Finish().u_arc_V, expected.u_arc_V);
+    // Lines are counted at CRs too: the bad row is named at its line.
+    EXPECT_THAT(ErrorOf(text + "3,x,1" + line_end),
+                StartsWith("weld.csv:7:3:"));
+  }
+  // Mixed ends, as a log edited on two systems has them.
+  EXPECT_EQ(ParseWeldLog("t_s,i_w_A,u_arc_V\r0,1,2\r\n1,3,4\n", "weld.csv").u_arc_V,
+            (std::vector<double>{2, 4}));
 }
 
 TEST(WeldLogReader, RefusesNanAndInfinity) {
@@ -348,6 +417,17 @@ TEST_F(WeldLogFile, RefusesAMissingOrEmptyFile) {
   const std::string empty = PathOf("empty.csv");
   WriteFileAtomically(empty, "");
   EXPECT_THROW(ReadWeldLog(empty), InputError);
+}
+
+TEST_F(WeldLogFile, RefusesAFifoADeviceAndADirectoryWithoutBlocking) {
+  const std::string fifo = PathOf("no-writer.fifo");
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // With no writer, a blocking open() would never return.
+  EXPECT_THAT(ErrorOfCall([&] { ReadWeldLog(fifo); }), AllOf(StartsWith(fifo + ": "), HasSubstr("FIFO")));
+  std::filesystem::remove(fifo);
+  EXPECT_THAT(ErrorOfCall([] { ReadWeldLog("/dev/null"); }), HasSubstr("character device"));
+  EXPECT_THAT(ErrorOfCall([&] { ReadWeldLog(directory_.string()); }), HasSubstr("directory"));
 }
 
 }  // namespace

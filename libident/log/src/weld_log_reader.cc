@@ -2,14 +2,11 @@
 // numbers parsed in place straight into the column vectors, so no field is
 // ever copied into a string.
 
-#include <fcntl.h>
 #include <sys/mman.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -26,6 +23,7 @@
 #include <fast_float/fast_float.h>
 
 #include "gmaw/core/errors.h"
+#include "gmaw/core/input_file.h"
 #include "gmaw/log/weld_log.h"
 
 namespace gmaw {
@@ -181,20 +179,42 @@ const SignalInfo& SignalOfFlagItem(std::string_view flag_name,
   return *info;
 }
 
+// Line ends: LF (Unix), CRLF (Windows) and a lone CR (classic Mac OS
+// exports) alike. The first CR or LF at or after `p`, or `end`.
+const char* FindLineEnd(const char* p, const char* end) {
+  while (p < end && *p != '\n' && *p != '\r') ++p;
+  return p;
+}
+
+// Past the line end at `p` (p < end, *p a CR or an LF).
+const char* SkipLineEnd(const char* p, const char* end) {
+  return (*p == '\r' && p + 1 < end && p[1] == '\n') ? p + 2 : p + 1;
+}
+
+// The bytes of `window` up to its last line end that is known whole: a CR
+// that ends the window may be the first half of a CRLF, so it waits for
+// what follows (0 if there is no such line end).
+std::size_t CompleteLinesBytes(std::string_view window) {
+  std::size_t n = window.size();
+  if (n > 0 && window[n - 1] == '\r') --n;
+  if (n == 0) return 0;
+  const std::size_t at = window.find_last_of("\r\n", n - 1);
+  return at == std::string_view::npos ? 0 : at + 1;
+}
+
 // Clinger's fast path, for the numbers logs are made of (a few digits, a
 // point, maybe an exponent): with the digits as an integer m < 2^53 and a
 // power of ten 10^k with |k| <= 22, both are exact doubles and one IEEE
 // multiplication or division rounds m 10^k correctly, so the result is
-// the same double fast_float gives. Returns the end of the number, or
-// nullptr for anything else (more digits, no digit, a bare exponent
-// mark), which fast_float then reads.
+// the same double fast_float gives. Reads an unsigned number (the caller
+// takes the sign). Returns the end of the number, or nullptr for anything
+// else (more digits, no digit, a bare exponent mark), which fast_float
+// then reads.
 const char* ParseShortDecimal(const char* p, const char* end, char point, double* value) {
   static constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                             1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                             1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
   constexpr int kMaxDigits = 15;  // 10^15 < 2^53: m is exact
-  const bool negative = p < end && *p == '-';
-  if (negative) ++p;
   std::uint64_t mantissa = 0;
   int digits = 0;
   int fraction_digits = 0;
@@ -231,8 +251,7 @@ const char* ParseShortDecimal(const char* p, const char* end, char point, double
   const int power = exponent - fraction_digits;
   if (power < -22 || power > 22) return nullptr;
   const double m = static_cast<double>(mantissa);
-  const double magnitude = power < 0 ? m / kPowersOfTen[-power] : m * kPowersOfTen[power];
-  *value = negative ? -magnitude : magnitude;
+  *value = power < 0 ? m / kPowersOfTen[-power] : m * kPowersOfTen[power];
   return p;
 }
 
@@ -369,16 +388,20 @@ class Parser {
       if (window.substr(0, 3) == "\xEF\xBB\xBF") at = 3;  // UTF-8 byte-order mark
       bom_checked_ = true;
     }
+    const char* const window_end = window.data() + window.size();
     while (at < window.size()) {
-      std::size_t end = window.find('\n', at);
-      if (end == std::string_view::npos) {
-        if (!last) break;
-        end = window.size();
+      const char* const line_begin = window.data() + at;
+      const char* const line_end = FindLineEnd(line_begin, window_end);
+      // Without the line end, or with a CR that may be half a CRLF, the
+      // line may go on in the next piece.
+      if (!last && (line_end == window_end || (*line_end == '\r' && line_end + 1 == window_end))) {
+        break;
       }
-      std::string_view line = window.substr(at, end - at);
-      at = std::min(end + 1, window.size());
+      const std::string_view line(line_begin, static_cast<std::size_t>(line_end - line_begin));
+      at = line_end == window_end
+               ? window.size()
+               : static_cast<std::size_t>(SkipLineEnd(line_end, window_end) - window.data());
       ++line_;
-      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
       const std::string_view trimmed = Trim(line);
       if (trimmed.empty()) continue;
       if (trimmed.front() != '#') {
@@ -536,7 +559,9 @@ class Parser {
   std::size_t ForeseenRows(std::string_view rows) const {
     constexpr std::size_t kSampleBytes = 64 * 1024;
     const std::string_view sample = rows.substr(0, kSampleBytes);
-    const auto lines = static_cast<double>(std::count(sample.begin(), sample.end(), '\n'));
+    auto line_ends = std::count(sample.begin(), sample.end(), '\n');
+    if (line_ends == 0) line_ends = std::count(sample.begin(), sample.end(), '\r');  // CR only
+    const auto lines = static_cast<double>(line_ends);
     const std::size_t total = std::max(expected_bytes_, rows.size());
     if (sample.size() == total) return static_cast<std::size_t>(lines) + 1;
     constexpr double kMargin = 1.05;
@@ -563,11 +588,7 @@ class Parser {
   // The rows of `window` up to its last line end (to its end if `last`);
   // returns the bytes used.
   std::size_t ParseRows(std::string_view window, bool last) {
-    std::size_t stop_at = window.size();
-    if (!last) {
-      const std::size_t newline = window.rfind('\n');
-      stop_at = newline == std::string_view::npos ? 0 : newline + 1;
-    }
+    const std::size_t stop_at = last ? window.size() : CompleteLinesBytes(window);
     if (stop_at == 0) return 0;
     if (!rows_begun_) {
       rows_begun_ = true;
@@ -582,27 +603,25 @@ class Parser {
     while (p < end) {
       const char* const row = p;
       if (*p == '#') {  // a comment between rows
-        const void* newline = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
-        p = newline == nullptr ? end : static_cast<const char*>(newline) + 1;
+        const char* const line_end = FindLineEnd(p, end);
+        p = line_end == end ? end : SkipLineEnd(line_end, end);
         ++line_;
         continue;
       }
       if (*p == '\n' || *p == '\r' || *p == ' ' || *p == '\t') {
         const char* q = p;
-        while (q < end && (*q == ' ' || *q == '\t' || *q == '\r')) ++q;
-        if (q == end || *q == '\n') {  // a blank line: fine at the end only
+        while (q < end && (*q == ' ' || *q == '\t')) ++q;
+        if (q == end || *q == '\n' || *q == '\r') {  // a blank line: fine at the end only
           if (blank_line_ == 0) blank_line_ = line_ + 1;
-          p = q == end ? end : q + 1;
+          p = q == end ? end : SkipLineEnd(q, end);
           ++line_;
           continue;
         }
       }
       if (blank_line_ != 0) Fail(blank_line_, 0, "empty row between samples");
       if (!decimal_decided_) {
-        const void* newline = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
-        DecideDecimalSeparator(std::string_view(
-            p, static_cast<std::size_t>(
-                   (newline == nullptr ? end : static_cast<const char*>(newline)) - p)));
+        DecideDecimalSeparator(
+            std::string_view(p, static_cast<std::size_t>(FindLineEnd(p, end) - p)));
         number_format = fast_float::parse_options(fast_float::chars_format::general,
                                                   decimal_point_);
       }
@@ -614,14 +633,23 @@ class Parser {
         const char* const field_start = p;
         const int slot = slot_of_field_[field];
         if (slot >= 0) {
+          // One whole number: a sign at most once, then digits, the
+          // decimal separator and an exponent (both readers below take
+          // no sign, so "+-5" or "--5" cannot pass as -5); what follows
+          // it must be the field's end, checked after the field.
           const char* number = p;
-          if (number < end && *number == '+') ++number;
+          const bool negative = number < end && *number == '-';
+          if (number < end && (*number == '+' || *number == '-')) ++number;
+          const bool signed_again = number < end && (*number == '+' || *number == '-');
           double value = 0;
-          const char* const short_end = ParseShortDecimal(number, end, decimal_point_, &value);
+          const char* const short_end =
+              signed_again ? nullptr : ParseShortDecimal(number, end, decimal_point_, &value);
           const auto parsed =
-              short_end != nullptr
+              signed_again ? fast_float::from_chars_result{number, std::errc::invalid_argument}
+              : short_end != nullptr
                   ? fast_float::from_chars_result{short_end, std::errc()}
                   : fast_float::from_chars_advanced(number, end, value, number_format);
+          if (negative) value = -value;
           if (parsed.ec != std::errc() || parsed.ptr == number) {
             const std::string_view shown = FieldText(p, end, delimiter_);
             Fail(line, column(p),
@@ -673,12 +701,7 @@ class Parser {
             Fail(line, column(p),
                  "truncated last line: the file does not end with a line end");
           }
-          if (*p == '\r') ++p;
-          if (p < end && *p == '\n') {
-            ++p;
-          } else {
-            Fail(line, column(p), "carriage return without a line feed");
-          }
+          p = SkipLineEnd(p, end);
           ++samples_;
           break;
         }
@@ -854,18 +877,9 @@ WeldLog ParseWeldLog(std::string_view text, const std::string& name,
 }
 
 WeldLog ReadWeldLog(const std::string& path, const LogReadOptions& options) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw InputError(path + ": cannot open: " + std::strerror(errno));
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat status {};
-  if (::fstat(fd, &status) != 0 || !S_ISREG(status.st_mode)) {
-    throw InputError(path + ": not a regular file");
-  }
+  InputFile file(path);  // refuses a FIFO, a device or a directory without blocking
   WeldLogStreamReader parser(path, options);
-  parser.ExpectBytes(static_cast<std::size_t>(status.st_size));
+  parser.ExpectBytes(file.size_bytes());
   // Streamed through a buffer that stays in the cache: copying from the
   // page cache costs less than mapping the file page by page.
   constexpr std::size_t kBufferBytes = std::size_t{1} << 18;
@@ -874,13 +888,9 @@ WeldLog ReadWeldLog(const std::string& path, const LogReadOptions& options) {
   bool at_end = false;
   while (true) {
     while (!at_end && filled < buffer.size()) {
-      const ssize_t got = ::read(fd, buffer.data() + filled, buffer.size() - filled);
-      if (got < 0) {
-        if (errno == EINTR) continue;
-        throw InputError(path + ": cannot read: " + std::strerror(errno));
-      }
+      const std::size_t got = file.Read(buffer.data() + filled, buffer.size() - filled);
       if (got == 0) at_end = true;
-      filled += static_cast<std::size_t>(got);
+      filled += got;
     }
     const std::size_t used = parser.Feed(std::string_view(buffer.data(), filled), at_end);
     if (at_end) break;
