@@ -57,6 +57,7 @@ function(gmaw_test_suite part)
     PROPERTIES LABELS "${labels}" ENVIRONMENT "GMAW_BIN_DIR=${PROJECT_BINARY_DIR}/apps")
 endfunction()
 
+gmaw_test_suite(core QUICK LINK gmaw::core)
 gmaw_test_suite(log QUICK LINK gmaw::log gmaw::sim)
 gmaw_test_suite(model QUICK LINK gmaw::model)
 gmaw_test_suite(sim QUICK LINK gmaw::sim)

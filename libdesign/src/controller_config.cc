@@ -140,16 +140,12 @@ ControllerConfig ControllerConfigFromJson(const JsonNode& node) {
   }
   ControllerConfig config;
   const JsonNode rate = node.At("control_rate_Hz");
-  const long long rate_Hz = rate.Integer();
-  if (rate_Hz <= 0 || rate_Hz > 0xFFFFFFFFll) {
-    rate.Fail("expected a positive whole number of hertz, found " + rate.json().dump());
-  }
-  config.control_rate_Hz = static_cast<std::uint32_t>(rate_Hz);
+  // The firmware holds both in 32 bits: read in that range, never wrapped.
+  constexpr long long kMaxUint32 = 0xFFFFFFFFll;
+  config.control_rate_Hz = static_cast<std::uint32_t>(rate.IntegerIn(1, kMaxUint32));
   config.sample_time_s = ExactFloat(node.At("sample_time_s"));
   const JsonNode delay = node.At("computation_delay_samples");
-  const long long samples = delay.Integer();
-  if (samples < 0) delay.Fail("expected an integer >= 0");
-  config.computation_delay_samples = static_cast<std::uint32_t>(samples);
+  config.computation_delay_samples = static_cast<std::uint32_t>(delay.IntegerIn(0, kMaxUint32));
   const JsonNode limits = node.At("e_w_limits_V");
   if (limits.ArraySize() != 2) {
     limits.Fail("expected [min, max], found " + limits.json().dump());

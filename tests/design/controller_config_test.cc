@@ -116,6 +116,20 @@ TEST(ControllerConfig, RefusesAMissingKeyOrAnUnusableTable) {
   EXPECT_THAT(ErrorOf(json), HasSubstr("not a usable controller table"));
 }
 
+TEST(ControllerConfig, RefusesACountOrRateBeyondTheFirmwares32BitsInsteadOfWrappingIt) {
+  nlohmann::ordered_json json = ControllerConfigToJson(PaperConfig());
+  json["computation_delay_samples"] = 4294967296ull;  // 2^32, which a uint32 holds as 0
+  EXPECT_THAT(ErrorOf(json), HasSubstr("design.json: $.computation_delay_samples: expected an "
+                                       "integer in [0, 4294967295], found 4294967296"));
+  json = ControllerConfigToJson(PaperConfig());
+  json["computation_delay_samples"] = 2.5;
+  EXPECT_THAT(ErrorOf(json), HasSubstr("$.computation_delay_samples: expected an integer"));
+  json = ControllerConfigToJson(PaperConfig());
+  json["control_rate_Hz"] = 4294967296ull + 100000;
+  EXPECT_THAT(ErrorOf(json), HasSubstr("$.control_rate_Hz: expected an integer in [1, "
+                                       "4294967295]"));
+}
+
 TEST(ControllerConfig, RefusesInvalidGains) {
   SwitchedPidGains gains = ReadGainsFile(kData + "gains-paper-5pct.json");
   gains.arc.Kp = 0;

@@ -1,6 +1,12 @@
 #include "gmaw/core/json_file.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include "gmaw/core/errors.h"
 #include "gmaw/core/file_io.h"
@@ -11,6 +17,98 @@ namespace {
 const char* TypeName(const nlohmann::json& value) {
   return value.type_name();
 }
+
+// A SAX handler that builds nothing but keeps the JSON path of the value
+// being read, so that a document the parser refuses can be named down to
+// the offending value ("$.arc.parameters.E_ac_V"). Used only once a parse
+// has failed, to say where.
+class JsonPathTracker {
+ public:
+  using json = nlohmann::json;
+
+  bool null() { return Value(); }
+  bool boolean(bool) { return Value(); }
+  bool number_integer(json::number_integer_t) { return Value(); }
+  bool number_unsigned(json::number_unsigned_t) { return Value(); }
+  bool number_float(json::number_float_t, const json::string_t&) { return Value(); }
+  bool string(json::string_t&) { return Value(); }
+  bool binary(json::binary_t&) { return Value(); }
+  bool start_object(std::size_t) {
+    frames_.push_back({false, 0, {}});
+    return true;
+  }
+  bool key(json::string_t& name) {
+    frames_.back().key = name;
+    frames_.back().has_key = true;
+    return true;
+  }
+  bool end_object() { return End(); }
+  bool start_array(std::size_t) {
+    frames_.push_back({true, 0, {}});
+    return true;
+  }
+  bool end_array() { return End(); }
+  bool parse_error(std::size_t position, const std::string&,
+                   const nlohmann::detail::exception&) {
+    error_byte_ = position;
+    error_path_ = Path();
+    return false;
+  }
+
+  std::size_t error_byte() const { return error_byte_; }
+  const std::string& error_path() const { return error_path_; }
+
+ private:
+  struct Frame {
+    bool array = false;
+    std::size_t index = 0;  // of the element being read
+    std::string key;        // of the member being read
+    bool has_key = false;
+  };
+
+  bool Value() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return true;
+  }
+  bool End() {
+    frames_.pop_back();
+    return Value();
+  }
+  std::string Path() const {
+    std::string path = "$";
+    for (const Frame& frame : frames_) {
+      if (frame.array) {
+        path += "[" + std::to_string(frame.index) + "]";
+      } else if (frame.has_key) {
+        path += "." + frame.key;
+      }
+    }
+    return path;
+  }
+
+  std::vector<Frame> frames_;
+  std::size_t error_byte_ = 0;
+  std::string error_path_ = "$";
+};
+
+// Line and column (1-based) of the byte at `offset` (nlohmann counts the
+// bytes read, the offending one included).
+std::pair<std::size_t, std::size_t> LineAndColumn(std::string_view text, std::size_t offset) {
+  std::size_t line = 1, column = 1;
+  const std::size_t end = std::min<std::size_t>(offset, text.size());
+  for (std::size_t k = 0; k + 1 < end; ++k) {
+    if (text[k] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return {line, column};
+}
+
+// nlohmann's "number overflow" (out_of_range.406).
+constexpr int kNumberOverflowId = 406;
 
 }  // namespace
 
@@ -86,9 +184,23 @@ double JsonNode::NonNegativeNumber() const {
 }
 
 long long JsonNode::Integer() const {
+  return IntegerIn(std::numeric_limits<long long>::min(),
+                   std::numeric_limits<long long>::max());
+}
+
+long long JsonNode::IntegerIn(long long min, long long max) const {
+  const std::string range =
+      "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
   if (!value_->is_number_integer()) {
-    Fail(std::string("expected an integer, found ") + value_->dump());
+    Fail("expected " + range + ", found " + value_->dump());
   }
+  // Compared in the type the parser kept it in: no wrap-around of a value
+  // beyond the range of long long.
+  const bool in_range =
+      value_->is_number_unsigned()
+          ? (max >= 0 && value_->get<std::uint64_t>() <= static_cast<std::uint64_t>(max))
+          : (value_->get<std::int64_t>() >= min && value_->get<std::int64_t>() <= max);
+  if (!in_range) Fail("expected " + range + ", found " + value_->dump());
   return value_->get<long long>();
 }
 
@@ -132,20 +244,19 @@ JsonDocument JsonDocument::Parse(std::string_view text,
   document.sha256_ = Sha256Hex(text);
   try {
     document.json_ = nlohmann::json::parse(text.begin(), text.end());
-  } catch (const nlohmann::json::parse_error& error) {
-    // Turn the byte offset into a line and column.
-    std::size_t line = 1, column = 1;
-    const std::size_t end = std::min<std::size_t>(error.byte, text.size());
-    for (std::size_t k = 0; k + 1 < end; ++k) {
-      if (text[k] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
+  } catch (const nlohmann::json::exception& error) {
+    // A syntax error (parse_error) or a number beyond the range of a
+    // double (out_of_range 406, "1e400"): read again to find the JSON path
+    // of the value, and name it with its line and column.
+    JsonPathTracker tracker;
+    nlohmann::json::sax_parse(text.begin(), text.end(), &tracker);
+    const auto [line, column] = LineAndColumn(text, tracker.error_byte());
+    const std::string where = FileLocation(name, line, column) + ": " + tracker.error_path();
+    if (error.id == kNumberOverflowId) {
+      throw InputError(where + ": a number beyond the range of a double (its magnitude must "
+                       "be at most 1.7976931348623157e308): " + error.what());
     }
-    throw InputError(FileLocation(name, line, column) +
-                     ": not valid JSON: " + error.what());
+    throw InputError(where + ": not valid JSON: " + error.what());
   }
   return document;
 }

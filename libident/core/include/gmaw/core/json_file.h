@@ -35,7 +35,11 @@ class JsonNode {
   double Number() const;          // finite number
   double PositiveNumber() const;  // finite and > 0
   double NonNegativeNumber() const;
+  // An integer written as one (2.5 and 2.0 are refused, not truncated),
+  // in the range of long long; IntegerIn also in [min, max]. The message
+  // names the accepted range, and a value beyond it is never wrapped.
   long long Integer() const;
+  long long IntegerIn(long long min, long long max) const;
   bool Boolean() const;
   std::string String() const;
   // A finite number, or `fallback` when `key` is absent.
@@ -54,8 +58,9 @@ class JsonNode {
   std::string path_;
 };
 
-// A parsed JSON file. Throws InputError with file, line and column on a
-// syntax error.
+// A parsed JSON file. Throws InputError with file, line and column and the
+// JSON path of the offending value on a syntax error or on a number beyond
+// the range of a double (1e400).
 class JsonDocument {
  public:
   static JsonDocument Load(const std::string& path);
