@@ -5,8 +5,11 @@
 // weld logs, side by side: a plain table for people, or with --json the
 // gmaw-metrics/1 document for programs (keys in INTERFACES.md). Needs only
 // time, i_w and u_arc. Exit status: 0 measured; 2 bad usage or a log that
-// cannot be read (file:line:column named); 3 a log holds no complete
-// cycle (arc then short circuit), so its measures are empty.
+// cannot be read (file:line:column named) or whose measures cannot be
+// trusted (an inverted current channel, most cycles clipped at ADC full
+// scale); 3 a log holds no complete cycle (arc then short circuit), so its
+// measures are empty. Sampling gaps and ADC saturation are warned of on
+// stderr and in the JSON's "warnings" (weld_metrics.h).
 
 #include <iostream>
 #include <string>
@@ -16,6 +19,7 @@
 
 #include "gmaw/core/errors.h"
 #include "gmaw/core/json_file.h"
+#include "gmaw/core/number_text.h"
 #include "gmaw/log/weld_metrics.h"
 
 namespace gmaw {
@@ -39,7 +43,13 @@ inline void AddMetricsOptions(CLI::App& app, MetricsToolOptions& options) {
   app.add_flag("--json", options.json, "write the gmaw-metrics/1 JSON document instead");
   app.add_option("--threshold-V", options.segmentation.threshold_V,
                  "u_arc below it enters a short circuit")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double value = 0;
+            if (!CLI::detail::lexical_cast(text, value)) return "'" + text + "' is not a number";
+            return ThresholdVoltageProblem(value);
+          },
+          "V in (0, " + FormatDouble("%g", kMaxThreshold_V) + "]"))
       ->capture_default_str();
   app.add_option("--columns", options.columns,
                  "column names as in the header: time=NAME,iw=NAME,uarc=NAME");
@@ -55,6 +65,11 @@ inline int RunMetrics(const MetricsToolOptions& options, std::ostream& out, std:
   if (!options.units.empty()) read.ParseUnitsFlag(options.units);
   const std::vector<WeldMetrics> metrics =
       MeasureWeldLogs(options.log_paths, read, options.segmentation);
+  for (const WeldMetrics& m : metrics) {
+    for (const WeldMetricsWarning& warning : m.warnings) {
+      err << "gmaw-metrics: warning: " << warning.message << "\n";
+    }
+  }
   out << (options.json ? DumpJson(WeldMetricsReportJson(metrics, options.segmentation))
                        : FormatWeldMetricsTable(metrics));
   int status = kExitOk;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -246,6 +247,137 @@ TEST(WeldMetrics, RefusesALogWithoutCurrentOrVoltage) {
   log.time_s = {0, 1};
   log.u_arc_V = {20, 20};
   EXPECT_THROW(ComputeWeldMetrics(log), InputError);
+}
+
+// A noisy synthetic weld of about a second, read back through the reader
+// so that it carries what the reader flags (gaps, flat tops).
+WeldLog ReadBack(const WeldLog& log) { return ParseWeldLog(FormatWeldLog(log), log.path); }
+
+testing::SyntheticWeldLog NoisyWeld(std::uint64_t seed) {
+  testing::SyntheticWeldOptions options;
+  options.seed = seed;
+  options.duration_s = 1.0;
+  options.current_noise_sd_A = 2.0;
+  options.voltage_noise_sd_V = 0.25;
+  auto weld = testing::MakeSyntheticWeldLog(options);
+  weld.log.path = "weld.csv";
+  return weld;
+}
+
+const WeldMetricsWarning* WarningOf(const WeldMetrics& m, const std::string& kind) {
+  for (const WeldMetricsWarning& warning : m.warnings) {
+    if (warning.kind == kind) return &warning;
+  }
+  return nullptr;
+}
+
+WeldLog ClippedAt(WeldLog log, double full_scale_A) {
+  for (double& i : log.i_w_A) i = std::min(i, full_scale_A);
+  return ReadBack(log);
+}
+
+TEST(WeldMetrics, SaysSoWhenSomeCyclesPeakAtTheAdcFullScale) {
+  const WeldLog clean = NoisyWeld(11).log;
+  const WeldMetrics unclipped = ComputeWeldMetrics(ReadBack(clean));
+  EXPECT_EQ(WarningOf(unclipped, "current_saturated"), nullptr);
+  // Just under the highest peak: the longest short circuits only.
+  const double highest_A = *std::max_element(clean.i_w_A.begin(), clean.i_w_A.end());
+  const WeldMetrics m = ComputeWeldMetrics(ClippedAt(clean, highest_A - 4.0));
+  const WeldMetricsWarning* warning = WarningOf(m, "current_saturated");
+  ASSERT_NE(warning, nullptr);
+  EXPECT_FALSE(warning->refuses_log);
+  EXPECT_GE(m.current_clipped_cycles, 1u);
+  EXPECT_LE(static_cast<double>(m.current_clipped_cycles),
+            kMaxClippedCycleFraction * static_cast<double>(m.cycles));
+  EXPECT_THAT(warning->message, HasSubstr("weld.csv: "));
+  EXPECT_THAT(warning->message, HasSubstr("full scale"));
+  EXPECT_NO_THROW(RefuseUntrustworthyMeasures(m));
+  const auto json = WeldMetricsToJson(m);
+  ASSERT_EQ(json["warnings"].size(), 1u);
+  EXPECT_EQ(json["warnings"][0]["kind"], "current_saturated");
+  EXPECT_EQ(json["warnings"][0]["message"], warning->message);
+}
+
+TEST(WeldMetrics, RefusesALogWhosePeaksAreMostlyTheAdcsFullScale) {
+  // The paper's 275-A peaks through a 250-A range: most cycles are cut.
+  const WeldMetrics m = ComputeWeldMetrics(ClippedAt(NoisyWeld(12).log, 250.0));
+  const WeldMetricsWarning* warning = WarningOf(m, "current_saturated");
+  ASSERT_NE(warning, nullptr);
+  EXPECT_TRUE(warning->refuses_log);
+  EXPECT_GT(static_cast<double>(m.current_clipped_cycles),
+            kMaxClippedCycleFraction * static_cast<double>(m.cycles));
+  EXPECT_THAT(warning->message, HasSubstr("250 A"));
+  EXPECT_THAT(warning->message, HasSubstr("cannot be trusted"));
+  EXPECT_THROW(RefuseUntrustworthyMeasures(m), InputError);
+}
+
+TEST(WeldMetrics, RefusesACurrentChannelWiredBackwards) {
+  WeldLog negated = NoisyWeld(13).log;
+  for (double& i : negated.i_w_A) i = -i;
+  const WeldMetrics m = ComputeWeldMetrics(ReadBack(negated));
+  const WeldMetricsWarning* warning = WarningOf(m, "current_inverted");
+  ASSERT_NE(warning, nullptr);
+  EXPECT_TRUE(warning->refuses_log);
+  EXPECT_THAT(warning->message, HasSubstr("weld.csv: the current channel looks inverted"));
+  EXPECT_THROW(RefuseUntrustworthyMeasures(m), InputError);
+
+  // Reversed around an offset, the current stays positive but falls while
+  // the joint voltage is low.
+  WeldLog mirrored = NoisyWeld(13).log;
+  for (double& i : mirrored.i_w_A) i = 450.0 - i;
+  const WeldMetrics mirrored_m = ComputeWeldMetrics(ReadBack(mirrored));
+  ASSERT_NE(WarningOf(mirrored_m, "current_inverted"), nullptr);
+  EXPECT_THAT(WarningOf(mirrored_m, "current_inverted")->message,
+              HasSubstr("falls in the short circuits"));
+
+  EXPECT_EQ(WarningOf(ComputeWeldMetrics(ReadBack(NoisyWeld(13).log)), "current_inverted"),
+            nullptr);
+}
+
+TEST(WeldMetrics, LeavesPhasesThatOverlapAGapOutAndSaysHowMany) {
+  const testing::SyntheticWeldLog weld = NoisyWeld(14);
+  const WeldLog whole = ReadBack(weld.log);
+  // A hole from 0.2 ms before the fifth short circuit to 0.2 ms after it:
+  // the reader sees a long step, the segmentation one long arc.
+  std::size_t s = 0;
+  while (weld.switch_to[s] != Phase::kShortCircuit || s < 8) ++s;
+  const double hole_begin_s = weld.switch_times_s[s] - 0.2e-3;
+  const double hole_end_s = weld.switch_times_s[s + 1] + 0.2e-3;
+  WeldLog holed;
+  holed.path = "weld.csv";
+  for (std::size_t k = 0; k < whole.size(); ++k) {
+    if (whole.time_s[k] > hole_begin_s && whole.time_s[k] < hole_end_s) continue;
+    holed.time_s.push_back(whole.time_s[k]);
+    holed.i_w_A.push_back(whole.i_w_A[k]);
+    holed.u_arc_V.push_back(whole.u_arc_V[k]);
+  }
+  holed = ReadBack(holed);
+  ASSERT_EQ(holed.gaps.size(), 1u);
+
+  const WeldMetrics m = ComputeWeldMetrics(holed);
+  EXPECT_EQ(m.sampling_gaps, 1u);
+  EXPECT_NEAR(m.longest_gap_ms, (hole_end_s - hole_begin_s) * 1e3, 0.05);
+  EXPECT_EQ(m.phases_excluded, 1u);  // the arc that runs across the hole
+  const WeldMetricsWarning* warning = WarningOf(m, "sampling_gaps");
+  ASSERT_NE(warning, nullptr);
+  EXPECT_FALSE(warning->refuses_log);
+  EXPECT_THAT(warning->message, HasSubstr("1 gap(s)"));
+  EXPECT_THAT(warning->message, HasSubstr("1 phase(s) overlapping a gap"));
+
+  // The measures are those of the whole log without the two arcs and the
+  // short circuit that the hole merged: the same durations, to roundoff.
+  std::vector<PhaseSegment> kept;
+  for (const PhaseSegment& phase : SegmentPhases(whole)) {
+    if (phase.end_s < hole_begin_s || phase.start_s > hole_end_s) kept.push_back(phase);
+  }
+  const WeldMetrics expected = ComputeWeldMetrics(whole, kept);
+  EXPECT_EQ(m.short_circuits, expected.short_circuits);
+  EXPECT_EQ(m.arcs, expected.arcs);
+  EXPECT_EQ(m.cycles, expected.cycles);
+  ExpectClose(m.ivcc, expected.ivcc);
+  ExpectClose(m.t_arc_mean_ms, expected.t_arc_mean_ms);
+  ExpectClose(m.didt_sc_A_per_ms, expected.didt_sc_A_per_ms);
+  EXPECT_EQ(WeldMetricsToJson(m)["phases_excluded"], 1);
 }
 
 }  // namespace

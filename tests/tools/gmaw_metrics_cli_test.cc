@@ -5,6 +5,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -83,6 +84,52 @@ TEST(GmawMetricsCli, RefusesANegativeThresholdAndNoLog) {
   EXPECT_THROW(Parse({kSampleLog, "--threshold-V", "-1"}), CLI::ValidationError);
   EXPECT_THROW(Parse({}), CLI::RequiredError);
   EXPECT_THROW(Parse({"absent.csv"}), CLI::ValidationError);
+}
+
+TEST(GmawMetricsCli, RefusesAThresholdThatIsNotAFiniteVoltageInItsRangeSayingTheRange) {
+  for (const char* bad : {"nan", "NaN", "inf", "-inf", "0", "-14.4", "1e3", "14.4V"}) {
+    try {
+      Parse({kSampleLog, "--threshold-V", bad});
+      ADD_FAILURE() << bad << " was taken";
+    } catch (const CLI::ValidationError& error) {
+      EXPECT_THAT(error.what(), HasSubstr("--threshold-V")) << bad;
+      EXPECT_THAT(error.what(), HasSubstr("(0, 100] V")) << bad;
+    }
+  }
+  EXPECT_EQ(Parse({kSampleLog, "--threshold-V", "100"}).segmentation.threshold_V, 100.0);
+}
+
+TEST_F(GmawMetricsRun, WarnsOfGapsOnStderrAndInTheJson) {
+  WeldLog log = ReadWeldLog(WriteSyntheticLog("gapped.csv", 5));
+  for (std::size_t k = log.size() / 2; k < log.size(); ++k) log.time_s[k] += 3e-3;
+  MetricsToolOptions options;
+  options.log_paths = {Path("gapped.csv")};
+  WriteWeldLog(options.log_paths[0], log);
+  options.json = true;
+  std::ostringstream out, err;
+  EXPECT_EQ(RunMetrics(options, out, err), kExitOk);
+  EXPECT_THAT(err.str(), HasSubstr("gmaw-metrics: warning: " + options.log_paths[0] +
+                                   ": 1 gap(s) in the time column"));
+  const auto warnings = JsonDocument::Parse(out.str(), "stdout").json()["logs"][0]["warnings"];
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0]["kind"], "sampling_gaps");
+}
+
+TEST_F(GmawMetricsRun, TheBuiltToolExitsTwoForAnInvertedCurrentAFifoAndANanThreshold) {
+  WeldLog log = ReadWeldLog(WriteSyntheticLog("inverted.csv", 6));
+  for (double& i : log.i_w_A) i = -i;
+  WriteWeldLog(Path("inverted.csv"), log);
+  std::string err;
+  EXPECT_EQ(RunBuiltTool("'" + Path("inverted.csv") + "'", &err), kExitBadInput);
+  EXPECT_THAT(err, HasSubstr(Path("inverted.csv") + ": the current channel looks inverted"));
+
+  const std::string fifo = Path("no-writer.csv");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(RunBuiltTool("'" + fifo + "'", &err), kExitBadInput);
+  EXPECT_THAT(err, HasSubstr(fifo + ": a FIFO"));
+
+  EXPECT_EQ(RunBuiltTool("--threshold-V nan '" + kSampleLog + "'", &err), kExitBadInput);
+  EXPECT_THAT(err, HasSubstr("(0, 100] V"));
 }
 
 TEST_F(GmawMetricsRun, WritesOneJsonEntryPerLogInOrder) {

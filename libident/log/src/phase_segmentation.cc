@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -317,6 +318,18 @@ void ValidateOptions(const SegmentationOptions& options) {
 }
 
 }  // namespace
+
+std::string ThresholdVoltageProblem(double threshold_V) {
+  if (std::isfinite(threshold_V) && threshold_V > 0 && threshold_V <= kMaxThreshold_V) {
+    return "";
+  }
+  char text[64];
+  std::snprintf(text, sizeof text, "%g", threshold_V);
+  char range[64];
+  std::snprintf(range, sizeof range, "(0, %g] V", kMaxThreshold_V);
+  return std::string("the u_arc threshold must be a finite number of volts in ") + range +
+         ", found " + text;
+}
 
 std::vector<PhaseSegment> SegmentPhases(const WeldLog& log,
                                         const SegmentationOptions& options) {

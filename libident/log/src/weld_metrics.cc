@@ -113,6 +113,99 @@ double SampleTime_s(const WeldLog& log) {
   return log.sample_time_s > 0 ? log.sample_time_s : MedianStep_s(log.time_s);
 }
 
+std::string Shortest(double value, int significant = 3) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*g", significant, value);
+  return buffer;
+}
+
+// Whether a sorted list of sample indices holds one in [begin, end].
+bool HoldsIndexIn(const std::vector<std::size_t>& sorted, std::size_t begin, std::size_t end) {
+  const auto at = std::lower_bound(sorted.begin(), sorted.end(), begin);
+  return at != sorted.end() && *at <= end;
+}
+
+double Median(std::vector<double> x) {
+  const auto middle = x.begin() + static_cast<std::ptrdiff_t>(x.size() / 2);
+  std::nth_element(x.begin(), middle, x.end());
+  return *middle;
+}
+
+void WarnOfGaps(const WeldLog& log, double sample_time_s, WeldMetrics& m) {
+  if (log.gaps.empty()) return;
+  m.sampling_gaps = log.gaps.size();
+  for (const SamplingGap& gap : log.gaps) {
+    m.longest_gap_ms = std::max(m.longest_gap_ms, gap.duration_s * 1e3);
+  }
+  m.warnings.push_back(
+      {"sampling_gaps",
+       log.path + ": " + std::to_string(m.sampling_gaps) + " gap(s) in the time column, the " +
+           "longest " + Shortest(m.longest_gap_ms) + " ms (the sample time is " +
+           Shortest(sample_time_s * 1e6) + " us); " + std::to_string(m.phases_excluded) +
+           " phase(s) overlapping a gap left out of the per-phase measures (a phase may hide "
+           "in a gap)",
+       false});
+}
+
+void WarnOfSaturation(const WeldLog& log, WeldMetrics& m) {
+  const auto clip_level = [](const std::vector<double>& x, const std::vector<std::size_t>& at) {
+    return Shortest(x[at.front()], 6);
+  };
+  if (!log.current_saturated.empty()) {
+    m.current_saturated_samples = log.current_saturated.size();
+    const bool refuses = static_cast<double>(m.current_clipped_cycles) >
+                         kMaxClippedCycleFraction * static_cast<double>(m.cycles);
+    m.warnings.push_back(
+        {"current_saturated",
+         log.path + ": " + std::to_string(m.current_saturated_samples) +
+             " sample(s) of the weld current sit at " +
+             clip_level(log.i_w_A, log.current_saturated) +
+             " A, a flat top the reader takes for the ADC's full scale; " +
+             std::to_string(m.current_clipped_cycles) + " of " + std::to_string(m.cycles) +
+             " cycle(s) have their peak there, so i_peak_mean_A and the dI/dt are the clip's, "
+             "not the weld's" +
+             (refuses ? ": more than " + Shortest(100 * kMaxClippedCycleFraction) +
+                            " % of the cycles are clipped, the peaks and ramps cannot be "
+                            "trusted (measure with a current range above the weld's peak)"
+                      : ""),
+         refuses});
+  }
+  if (!log.voltage_saturated.empty()) {
+    m.voltage_saturated_samples = log.voltage_saturated.size();
+    m.warnings.push_back(
+        {"voltage_saturated",
+         log.path + ": " + std::to_string(m.voltage_saturated_samples) +
+             " sample(s) of the arc voltage sit at " +
+             clip_level(log.u_arc_V, log.voltage_saturated) +
+             " V, a flat top the reader takes for the ADC's full scale; u_peak_mean_V is the "
+             "clip's where a cycle holds one",
+         false});
+  }
+}
+
+// A weld current is positive and rises in the short circuit, where the
+// joint voltage is low; a reversed sensor gives the opposite.
+void WarnOfInvertedCurrent(const WeldLog& log, const std::vector<double>& sc_slopes,
+                           const std::vector<double>& arc_slopes, WeldMetrics& m) {
+  const double median_A = Median(log.i_w_A);
+  std::string evidence;
+  if (median_A < -kInvertedMedianCurrent_A) {
+    evidence = "its median is " + Shortest(median_A) + " A, and a weld current is positive";
+  } else if (sc_slopes.size() >= kMinPhasesForRampSign &&
+             arc_slopes.size() >= kMinPhasesForRampSign && Mean(sc_slopes) < 0 &&
+             Mean(arc_slopes) > 0) {
+    evidence = "it falls in the short circuits (" + Shortest(Mean(sc_slopes) * 1e-3) +
+               " A/ms) and rises in the arcs (+" + Shortest(Mean(arc_slopes) * 1e-3) +
+               " A/ms), where a weld's rises while the joint voltage is low";
+  }
+  if (evidence.empty()) return;
+  m.warnings.push_back({"current_inverted",
+                        log.path + ": the current channel looks inverted (a sensor wired "
+                                   "backwards, or a negative scale): " +
+                            evidence + "; fix the sensor, or negate the column",
+                        true});
+}
+
 std::string FormatNumber(double value, int decimals) {
   if (!std::isfinite(value)) return "-";
   char buffer[64];
@@ -144,6 +237,13 @@ WeldMetrics ComputeWeldMetrics(const WeldLog& log, const std::vector<PhaseSegmen
   const double sample_time_s = SampleTime_s(log);
   m.rate_Hz = log.rate_Hz > 0 ? log.rate_Hz : 1.0 / sample_time_s;
 
+  // The sample after each gap; a phase [begin, end) whose begin..end
+  // holds one starts, ends or runs across the hole.
+  std::vector<std::size_t> after_gap;
+  for (const SamplingGap& gap : log.gaps) after_gap.push_back(gap.index);
+  std::sort(after_gap.begin(), after_gap.end());
+  std::vector<bool> excluded(phases.size(), false);
+
   std::vector<double> sc_slopes, arc_slopes, sc_ms, arc_ms;
   for (std::size_t p = 0; p < phases.size(); ++p) {
     const PhaseSegment& phase = phases[p];
@@ -151,6 +251,11 @@ WeldMetrics ComputeWeldMetrics(const WeldLog& log, const std::vector<PhaseSegmen
         (p > 0 && phase.begin < phases[p - 1].end)) {
       throw std::invalid_argument("ComputeWeldMetrics: phase " + std::to_string(p) +
                                   " is out of order or outside the log");
+    }
+    if (HoldsIndexIn(after_gap, phase.begin, phase.end)) {
+      excluded[p] = true;
+      ++m.phases_excluded;
+      continue;
     }
     const bool sc = phase.phase == Phase::kShortCircuit;
     const double slope = RampSlope(log, phase, sample_time_s);
@@ -170,8 +275,12 @@ WeldMetrics ComputeWeldMetrics(const WeldLog& log, const std::vector<PhaseSegmen
   double cycles_s = 0;
   for (std::size_t p = 0; p + 1 < phases.size(); ++p) {
     if (phases[p].phase != Phase::kArc || phases[p + 1].phase != Phase::kShortCircuit) continue;
+    if (excluded[p] || excluded[p + 1]) continue;
     const auto from = static_cast<std::ptrdiff_t>(phases[p].begin);
     const auto to = static_cast<std::ptrdiff_t>(phases[p + 1].end);
+    if (HoldsIndexIn(log.current_saturated, phases[p].begin, phases[p + 1].end - 1)) {
+      ++m.current_clipped_cycles;
+    }
     i_peaks.push_back(*std::max_element(log.i_w_A.begin() + from, log.i_w_A.begin() + to));
     u_peaks.push_back(*std::max_element(log.u_arc_V.begin() + from, log.u_arc_V.begin() + to));
     cycles_s += phases[p + 1].end_s - phases[p].start_s;
@@ -185,7 +294,16 @@ WeldMetrics ComputeWeldMetrics(const WeldLog& log, const std::vector<PhaseSegmen
   m.t_sc_mean_ms = Mean(sc_ms);
   m.t_sc_sd_ms = SampleStandardDeviation(sc_ms);
   m.ivcc = m.t_sc_sd_ms / m.t_sc_mean_ms + m.t_arc_sd_ms / m.t_arc_mean_ms;
+  WarnOfInvertedCurrent(log, sc_slopes, arc_slopes, m);
+  WarnOfSaturation(log, m);
+  WarnOfGaps(log, sample_time_s, m);
   return m;
+}
+
+void RefuseUntrustworthyMeasures(const WeldMetrics& metrics) {
+  for (const WeldMetricsWarning& warning : metrics.warnings) {
+    if (warning.refuses_log) throw InputError(warning.message);
+  }
 }
 
 std::vector<WeldMetrics> MeasureWeldLogs(const std::vector<std::string>& paths,
@@ -194,6 +312,7 @@ std::vector<WeldMetrics> MeasureWeldLogs(const std::vector<std::string>& paths,
   std::vector<WeldMetrics> metrics;
   for (const std::string& path : paths) {
     metrics.push_back(ComputeWeldMetrics(ReadWeldLog(path, read), segmentation));
+    RefuseUntrustworthyMeasures(metrics.back());
   }
   return metrics;
 }
@@ -222,6 +341,11 @@ nlohmann::ordered_json WeldMetricsToJson(const WeldMetrics& m) {
   json["sc_rate_per_s"] = number(m.sc_rate_per_s);
   json["ivcc"] = number(m.ivcc);
   json["cycles"] = m.cycles;
+  json["phases_excluded"] = m.phases_excluded;
+  json["warnings"] = nlohmann::ordered_json::array();
+  for (const WeldMetricsWarning& warning : m.warnings) {
+    json["warnings"].push_back({{"kind", warning.kind}, {"message", warning.message}});
+  }
   return json;
 }
 

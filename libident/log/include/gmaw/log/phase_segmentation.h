@@ -19,6 +19,7 @@
 // current rising up to it, re-ignites at that jump.
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "gmaw/model/circuit_model.h"
@@ -32,6 +33,16 @@ struct SegmentationOptions {
   double min_short_circuit_s = 0.1e-3;
   double min_arc_s = 0.2e-3;
 };
+
+// The accepted range of SegmentationOptions::threshold_V: (0, 100] V. The
+// joint voltage stays under the source's E_W, which is at most 100 V
+// (200 V x the 50 % duty limit, INTERFACES.md); a threshold outside it
+// finds no phase, or every sample a short circuit.
+inline constexpr double kMaxThreshold_V = 100.0;
+
+// "" if `threshold_V` is a finite number in (0, kMaxThreshold_V]; what is
+// wrong with it otherwise, with the accepted range.
+std::string ThresholdVoltageProblem(double threshold_V);
 
 // One phase: samples [begin, end) of the log. The switch that started it
 // lies between samples begin-1 and begin.
