@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # The test command: installs what is missing, builds gmaw (with warnings as
 # errors) and runs every test; then the same tests under AddressSanitizer
-# and UndefinedBehaviorSanitizer; then the weld-log reader's fuzzer for a
-# bounded time, with its past crash inputs as regression tests. Each stage
-# is a preset of CMakePresets.json, so a developer can run any one alone
-# (README: "The inner loop"). Prints how long each stage took.
+# and UndefinedBehaviorSanitizer; then the readers' fuzzers (the weld log,
+# model, spec, gains and design JSON) for a bounded time shared among them
+# (GMAW_FUZZ_SECONDS, 60 s in all), with their past crash inputs as
+# regression tests. Each stage is a preset of CMakePresets.json, so a
+# developer can run any one alone (README: "The inner loop"). Prints how
+# long each stage took.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -34,10 +36,18 @@ stage_done "sanitizer build"
 ctest --preset sanitize -j "$(nproc)"
 stage_done "sanitizer tests"
 
-echo "== fuzzing the weld-log reader for ${fuzz_seconds} s"
+# The fuzzing time is shared in six: the weld-log reader, which takes what
+# acquisition systems write, gets two shares, each JSON reader one.
+share=$(( fuzz_seconds / 6 ))
+(( share > 0 )) || share=1
+echo "== fuzzing the readers for about ${fuzz_seconds} s"
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz -j "$(nproc)"
-"$root/tests/fuzz/run_fuzzer.sh" build/fuzz/tests/fuzz/fuzz_weld_log "$fuzz_seconds"
+for reader in weld_log model spec gains design; do
+  seconds=$share
+  [[ $reader == weld_log ]] && seconds=$(( 2 * share ))
+  "$root/tests/fuzz/run_fuzzer.sh" "build/fuzz/tests/fuzz/fuzz_$reader" "$seconds"
+done
 stage_done "fuzzing"
 
 echo "== all tests passed in $(( $(date +%s) - start )) s"

@@ -1,5 +1,5 @@
-// The fuzzer's past crash inputs (tests/fuzz/regressions/) and its seed
-// corpus, read back in every build: each must be refused with an
+// The fuzzer's past crash inputs (tests/fuzz/regressions/weld_log/) and its
+// seed corpus (tests/fuzz/corpus/weld_log/), read back in every build: each must be refused with an
 // InputError naming the file or read into a whole log
 // (tests/fuzz/weld_log_fuzz_check.h), never crash.
 
@@ -18,8 +18,9 @@ namespace {
 
 std::vector<std::filesystem::path> FilesIn(const char* folder) {
   std::vector<std::filesystem::path> files;
-  for (const auto& entry :
-       std::filesystem::directory_iterator(std::filesystem::path(GMAW_SOURCE_DIR) / folder)) {
+  const std::filesystem::path path = std::filesystem::path(GMAW_SOURCE_DIR) / folder;
+  if (!std::filesystem::exists(path)) return files;  // no crash kept yet
+  for (const auto& entry : std::filesystem::directory_iterator(path)) {
     if (entry.is_regular_file()) files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
@@ -27,7 +28,7 @@ std::vector<std::filesystem::path> FilesIn(const char* folder) {
 }
 
 TEST(WeldLogFuzzRegressions, EveryPastCrashInputIsRefusedOrReadWhole) {
-  for (const auto& file : FilesIn("tests/fuzz/regressions")) {
+  for (const auto& file : FilesIn("tests/fuzz/regressions/weld_log")) {
     const std::string bytes = ReadFile(file.string());
     for (const LogReadOptions& options : fuzz::ReaderOptionSets()) {
       EXPECT_EQ(fuzz::CheckWeldLogBytes(bytes, options), "") << file;
@@ -36,7 +37,7 @@ TEST(WeldLogFuzzRegressions, EveryPastCrashInputIsRefusedOrReadWhole) {
 }
 
 TEST(WeldLogFuzzRegressions, EverySeedIsReadWholeByAtLeastOneOfTheToolsReaders) {
-  const auto seeds = FilesIn("tests/fuzz/corpus");
+  const auto seeds = FilesIn("tests/fuzz/corpus/weld_log");
   ASSERT_GE(seeds.size(), 3u);
   for (const auto& file : seeds) {
     const std::string bytes = ReadFile(file.string());

@@ -1,0 +1,69 @@
+// The JSON readers' fuzzers' past crash inputs (tests/fuzz/regressions/
+// NAME/) and their seeds (each data/*.json and tests/golden/*.json of the
+// reader's schema, with tests/fuzz/corpus/NAME/), read back in every
+// build: each must be refused with an InputError naming the file or be
+// read (tests/fuzz/json_fuzz_check.h), never crash; every seed is read.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "fuzz/json_fuzz_check.h"
+#include "gmaw/core/file_io.h"
+
+namespace gmaw {
+namespace {
+
+std::vector<std::filesystem::path> FilesIn(const std::string& folder) {
+  std::vector<std::filesystem::path> files;
+  const std::filesystem::path path = std::filesystem::path(GMAW_SOURCE_DIR) / folder;
+  if (!std::filesystem::exists(path)) return files;  // no crash kept yet
+  for (const auto& entry : std::filesystem::directory_iterator(path)) {
+    if (entry.is_regular_file()) files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::vector<std::filesystem::path> SeedsOf(const fuzz::JsonReader& reader) {
+  std::vector<std::filesystem::path> seeds = FilesIn(std::string("tests/fuzz/corpus/") + reader.name);
+  for (const char* folder : {"data", "tests/golden"}) {
+    for (const auto& file : FilesIn(folder)) {
+      if (file.extension() != ".json") continue;
+      if (ReadFile(file.string()).find(std::string("\"") + reader.schema + "\"") !=
+          std::string::npos) {
+        seeds.push_back(file);
+      }
+    }
+  }
+  return seeds;
+}
+
+TEST(JsonFuzzRegressions, EveryPastCrashInputIsRefusedNamingTheFileOrRead) {
+  for (const fuzz::JsonReader& reader : fuzz::JsonReaders()) {
+    for (const auto& file : FilesIn(std::string("tests/fuzz/regressions/") + reader.name)) {
+      std::string broken;
+      fuzz::CheckJsonBytes(reader, ReadFile(file.string()), &broken);
+      EXPECT_EQ(broken, "") << reader.name << ": " << file;
+    }
+  }
+}
+
+TEST(JsonFuzzRegressions, EveryReaderHasSeedsOfItsSchemaAndReadsThem) {
+  for (const fuzz::JsonReader& reader : fuzz::JsonReaders()) {
+    const auto seeds = SeedsOf(reader);
+    EXPECT_GE(seeds.size(), 1u) << reader.name;
+    for (const auto& file : seeds) {
+      std::string broken;
+      EXPECT_TRUE(fuzz::CheckJsonBytes(reader, ReadFile(file.string()), &broken))
+          << reader.name << ": " << file << " is refused";
+      EXPECT_EQ(broken, "") << file;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace gmaw
