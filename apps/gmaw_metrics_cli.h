@@ -46,7 +46,10 @@ inline void AddMetricsOptions(CLI::App& app, MetricsToolOptions& options) {
       ->check(CLI::Validator(
           [](std::string& text) -> std::string {
             double value = 0;
-            if (!CLI::detail::lexical_cast(text, value)) return "'" + text + "' is not a number";
+            if (!CLI::detail::lexical_cast(text, value)) {
+              return "'" + text + "' is not a number of volts in (0, " +
+                     FormatDouble("%g", kMaxThreshold_V) + "] V";
+            }
             return ThresholdVoltageProblem(value);
           },
           "V in (0, " + FormatDouble("%g", kMaxThreshold_V) + "]"))
