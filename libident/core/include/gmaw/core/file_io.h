@@ -7,7 +7,9 @@
 
 namespace gmaw {
 
-// The whole file as bytes. Throws InputError naming the path.
+// The whole file as bytes. Throws InputError naming the path, also for a
+// FIFO, a device or a directory, which it refuses without blocking
+// (input_file.h).
 std::string ReadFile(const std::string& path);
 
 // Lower-case hex SHA-256 of bytes, and of a file's contents.
