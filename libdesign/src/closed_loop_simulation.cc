@@ -81,6 +81,7 @@ double MeanRampSlope(const WeldLog& log, const std::vector<PhaseSegment>& phases
 // What is measured of each true phase, gathered while simulating.
 struct PhaseTally {
   std::size_t phases = 0;
+  std::size_t ramps = 0;  // phases with a ramp, in the ensemble below
   // The ensemble of the phases' ramps, aligned at their first sample:
   // sums of the increments i_j - i_j-1 and how many phases reach sample j
   // (increments, not i_j - i_0: a phase that ends must not shift the mean
@@ -147,10 +148,15 @@ class TruePhaseRecorder {
     const std::size_t settled = SettledAt(
         [&](std::size_t j) { return i[j]; }, ramp_end, alpha_A_per_s);
     if (settled < ramp_end) tally->settling_s.push_back(samples_.time_s[settled] - start_s_);
+    // A phase whose reference sits at its floor from its first sample (an
+    // arc that re-ignites at or below the floor current) has no ramp: it
+    // adds nothing to the ensemble of ramps.
+    if (ramp_end == 0) return;
     if (tally->rise_sum_A.size() < ramp_end) {
       tally->rise_sum_A.resize(ramp_end, 0.0);
       tally->rise_count.resize(ramp_end, 0);
     }
+    ++tally->ramps;
     ++tally->rise_count[0];
     for (std::size_t j = 1; j < ramp_end; ++j) {
       tally->rise_sum_A[j] += i[j] - i[j - 1];
@@ -187,9 +193,10 @@ class TruePhaseRecorder {
   // least half the phases reach, from the mean switching instant; NaN when
   // it does not settle there.
   double EnsembleSettling_s(const PhaseTally& tally, double alpha) const {
+    if (tally.ramps == 0) return kNaN;
     std::size_t length = 0;
     while (length < tally.rise_count.size() &&
-           2 * tally.rise_count[length] >= tally.phases) {
+           2 * tally.rise_count[length] >= tally.ramps) {
       ++length;
     }
     std::vector<double> mean_rise_A(length, 0.0);
@@ -201,7 +208,7 @@ class TruePhaseRecorder {
         SettledAt([&](std::size_t j) { return mean_rise_A[j]; }, length, alpha);
     if (settled >= length) return kNaN;
     return static_cast<double>(settled) / rate_Hz_ +
-           tally.offset_sum_s / static_cast<double>(tally.phases);
+           tally.offset_sum_s / static_cast<double>(tally.ramps);
   }
 
  private:

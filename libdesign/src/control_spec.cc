@@ -7,12 +7,17 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "gmaw/core/json_keys.h"
+#include "gmaw/core/json_range.h"
+#include "gmaw/core/number_text.h"
+
 namespace gmaw {
 namespace {
 
 constexpr int kMaxComputationDelaySamples = 16;
-// The Cortex-M4F at 168 MHz cannot run a control step much faster than
-// this, and the rate must fit the table's 32-bit field.
+// What Validate() takes from a program (the design's search for the rate
+// that would meet a spec goes beyond what a file may ask): the rate must
+// fit the table's 32-bit field.
 constexpr double kMaxControlRate_Hz = 10e6;
 
 // The SI unit suffixes of gmaw-spec/1's keys, longest first.
@@ -56,20 +61,40 @@ double InOpenUnitInterval(const JsonNode& node) {
 }
 
 PhaseSpec ReadPhaseSpec(const JsonNode& node, Phase phase) {
+  const bool short_circuit = phase == Phase::kShortCircuit;
   PhaseSpec spec;
-  spec.settling_time_s = AtSi(node, "settling_time_s").PositiveNumber();
+  const JsonNode settling = AtSi(node, "settling_time_s");
+  settling.PositiveNumber();
+  spec.settling_time_s =
+      NumberInRange(settling, kSpecRanges.settling_time_min_s,
+                    short_circuit ? kSpecRanges.short_circuit_settling_time_max_s
+                                  : kSpecRanges.arc_settling_time_max_s,
+                    "s");
   if (const auto band = node.Find("settling_band")) {
     spec.settling_band = InOpenUnitInterval(*band);
+    NumberInRange(*band, kSpecRanges.settling_band_min, kSpecRanges.settling_band_max, "");
   }
   const JsonNode ramp = AtSi(node, "ramp_A_per_s");
   spec.ramp_A_per_s = ramp.Number();
-  if (phase == Phase::kShortCircuit && !(spec.ramp_A_per_s > 0)) {
+  if (short_circuit && !(spec.ramp_A_per_s > 0)) {
     ramp.Fail("the short circuit's current must rise (ramp > 0), found " +
               ramp.json().dump());
   }
-  if (phase == Phase::kArc && spec.ramp_A_per_s > 0) {
+  if (!short_circuit && spec.ramp_A_per_s > 0) {
     ramp.Fail("the arc's current must not rise (ramp <= 0), found " +
               ramp.json().dump());
+  }
+  if (short_circuit) {
+    NumberInRange(ramp, kSpecRanges.short_circuit_ramp_min_A_per_s,
+                  kSpecRanges.ramp_max_A_per_s, "A/s");
+  } else {
+    NumberInRange(ramp, -kSpecRanges.ramp_max_A_per_s, 0, "A/s");
+  }
+  if (short_circuit) {
+    RejectUnknownKeys(node, {"settling_time_s", "settling_band", "ramp_A_per_s"});
+  } else {
+    RejectUnknownKeys(node,
+                      {"settling_time_s", "settling_band", "ramp_A_per_s", "floor_current_A"});
   }
   return spec;
 }
@@ -132,10 +157,13 @@ ControlSpec ReadControlSpec(const JsonNode& root) {
   if (const auto rate = FindSi(root, "control_rate_Hz")) {
     spec.control_rate_Hz = rate->PositiveNumber();
     if (spec.control_rate_Hz != std::floor(spec.control_rate_Hz) ||
-        spec.control_rate_Hz > kMaxControlRate_Hz) {
-      rate->Fail("expected a whole number of hertz up to " +
-                 std::to_string(static_cast<long long>(kMaxControlRate_Hz)) +
-                 " (the firmware's timer), found " + rate->json().dump());
+        spec.control_rate_Hz < kSpecRanges.control_rate_min_Hz ||
+        spec.control_rate_Hz > kSpecRanges.control_rate_max_Hz) {
+      rate->Fail("expected a whole number of hertz in " +
+                 DescribeRange(kSpecRanges.control_rate_min_Hz,
+                               kSpecRanges.control_rate_max_Hz, "Hz") +
+                 " (at least ten samples in a 1 ms short circuit; at most what the "
+                 "STM32F407's control step allows), found " + rate->json().dump());
     }
   }
   if (const auto delay = root.Find("computation_delay_samples")) {
@@ -156,24 +184,38 @@ ControlSpec ReadControlSpec(const JsonNode& root) {
     if (!(spec.e_w_min_V < spec.e_w_max_V)) {
       limits->Fail("expected min < max, found " + limits->json().dump());
     }
+    NumberInRange(limits->At(std::size_t{0}), -kSpecRanges.e_w_limit_max_V,
+                  kSpecRanges.e_w_limit_max_V, "V");
+    NumberInRange(limits->At(std::size_t{1}), -kSpecRanges.e_w_limit_max_V,
+                  kSpecRanges.e_w_limit_max_V, "V");
+    if (!(spec.e_w_max_V - spec.e_w_min_V >= kSpecRanges.e_w_span_min_V)) {
+      limits->Fail("expected max - min >= " + FormatDouble("%g", kSpecRanges.e_w_span_min_V) +
+                   " V, found " + limits->json().dump());
+    }
   }
   const JsonNode arc = root.At("arc");
   spec.short_circuit = ReadPhaseSpec(root.At("short_circuit"), Phase::kShortCircuit);
   spec.arc = ReadPhaseSpec(arc, Phase::kArc);
   if (const auto floor = FindSi(arc, "floor_current_A")) {
     spec.floor_current_A = floor->NonNegativeNumber();
+    NumberInRange(*floor, 0, kSpecRanges.floor_current_max_A, "A");
   }
   SwitchingSpec& w = spec.switching;
   w.short_circuit_gradient_A_per_s = 0.25 * spec.short_circuit.ramp_A_per_s;
   if (const auto switching = root.Find("switching")) {
     if (const auto threshold = FindSi(*switching, "u_arc_threshold_V")) {
       w.u_arc_threshold_V = threshold->PositiveNumber();
+      NumberInRange(*threshold, kSpecRanges.u_arc_threshold_min_V,
+                    kSpecRanges.u_arc_threshold_max_V, "V");
     }
     if (const auto tau = FindSi(*switching, "gradient_filter_time_s")) {
       w.gradient_filter_time_s = tau->NonNegativeNumber();
+      NumberInRange(*tau, 0, kSpecRanges.gradient_filter_time_max_s, "s");
     }
     if (const auto g = FindSi(*switching, "short_circuit_gradient_A_per_s")) {
       w.short_circuit_gradient_A_per_s = g->PositiveNumber();
+      NumberInRange(*g, kSpecRanges.gradient_threshold_min_A_per_s,
+                    kSpecRanges.gradient_threshold_max_A_per_s, "A/s");
     }
     if (const auto g = FindSi(*switching, "arc_gradient_A_per_s")) {
       w.arc_gradient_A_per_s = g->Number();
@@ -181,8 +223,14 @@ ControlSpec ReadControlSpec(const JsonNode& root) {
         g->Fail("expected a number <= 0 (the gradient turns negative), found " +
                 g->json().dump());
       }
+      NumberInRange(*g, -kSpecRanges.gradient_threshold_max_A_per_s, 0, "A/s");
     }
+    RejectUnknownKeys(*switching, {"u_arc_threshold_V", "gradient_filter_time_s",
+                                   "short_circuit_gradient_A_per_s", "arc_gradient_A_per_s"});
   }
+  RejectUnknownKeys(root, {"schema", "description", "control_rate_Hz",
+                           "computation_delay_samples", "e_w_limits_V", "short_circuit", "arc",
+                           "switching"});
   spec.Validate();
   return spec;
 }

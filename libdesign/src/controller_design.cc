@@ -33,6 +33,32 @@ ClosedLoopOptions NoiseFree(ClosedLoopOptions options) {
   return options;
 }
 
+// What to change when the phase detector misses onsets of `phase`: it
+// enters the short circuit when u_arc < threshold and the filtered
+// gradient g > G_sc, the arc when u_arc >= threshold and g < G_arc.
+std::string DetectorAdvice(const ControlSpec& spec, Phase phase) {
+  const SwitchingSpec& w = spec.switching;
+  std::ostringstream advice;
+  advice.precision(4);
+  if (phase == Phase::kShortCircuit) {
+    advice << "the filtered current gradient does not reach "
+              "switching.short_circuit_gradient_A_per_s = "
+           << w.short_circuit_gradient_A_per_s
+           << " A/s before the arc's gains cut E_W; lower it (a quarter of the ramp, "
+           << 0.25 * spec.short_circuit.ramp_A_per_s
+           << " A/s, is the default), shorten switching.gradient_filter_time_s, or retune "
+              "the arc's gains (a lower Kp)";
+  } else {
+    advice << "the filtered current gradient does not fall below "
+              "switching.arc_gradient_A_per_s = "
+           << w.arc_gradient_A_per_s
+           << " A/s while u_arc >= switching.u_arc_threshold_V = " << w.u_arc_threshold_V
+           << " V; check the threshold against the arc voltage, raise the arc gradient "
+              "threshold towards 0, or retune the short circuit's gains";
+  }
+  return advice.str();
+}
+
 void Finish(ControllerDesign* design, const ControllerDesignOptions& options) {
   const SwitchedPidGains gains = design->gains();
   design->controller = MakeControllerConfig(gains, design->spec);
@@ -64,7 +90,8 @@ void Finish(ControllerDesign* design, const ControllerDesignOptions& options) {
       const ClosedLoopPhaseResult& clean = design->noise_free_closed_loop->results.phase(p);
       const bool ramp_ok = RampWithinTolerance(phase, options.didt_tolerance);
       const bool settles = SettlesAfterEverySwitch(clean, design->spec.phase(p));
-      meets = meets && ramp_ok && settles;
+      const bool detects = phase.missed == 0 && clean.missed == 0;
+      meets = meets && ramp_ok && settles && detects;
       message << "\nswitched closed loop, " << PhaseName(p) << ": dI/dt "
               << phase.didt_A_per_s / 1e3 << " A/ms against "
               << phase.target_didt_A_per_s / 1e3 << " A/ms ("
@@ -75,6 +102,10 @@ void Finish(ControllerDesign* design, const ControllerDesignOptions& options) {
               << FormatMicroseconds(clean.settling_time_max_s) << " ("
               << (settles ? "within " : "beyond ")
               << FormatMicroseconds(design->spec.phase(p).settling_time_s) << ")";
+      if (!detects) {
+        message << "; the detector missed " << std::max(phase.missed, clean.missed) << " "
+                << PhaseName(p) << " onsets: " << DetectorAdvice(design->spec, p);
+      }
     }
   }
   if (design->robustness) {
@@ -89,8 +120,10 @@ void Finish(ControllerDesign* design, const ControllerDesignOptions& options) {
               << FormatMicroseconds(s.worst_settling_time_s) << ", worst dI/dt error "
               << s.worst_didt_error * 100 << " %";
       if (s.models_missing_detections > 0) {
+        // A missed onset runs the phase on the other phase's gains: a miss.
+        meets = false;
         message << " (" << s.models_missing_detections << " models miss " << PhaseName(p)
-                << " onsets: the detector's gradient threshold is not reached)";
+                << " onsets, a miss: " << DetectorAdvice(design->spec, p) << ")";
       }
     }
   }

@@ -4,6 +4,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "gmaw/core/json_keys.h"
+#include "gmaw/core/json_range.h"
+
 namespace gmaw {
 
 void PidGains::Validate() const {
@@ -20,11 +23,19 @@ void PidGains::Validate() const {
 }
 
 PidGains ReadPidGains(const JsonNode& node) {
+  const PidGainsRanges& r = kPidGainsRanges;
   PidGains gains;
   gains.Kp = node.At("Kp").PositiveNumber();
+  NumberInRange(node.At("Kp"), r.Kp_min_V_per_A, r.Kp_max_V_per_A, "V/A");
   gains.Ti_s = node.At("Ti_s").PositiveNumber();
+  NumberInRange(node.At("Ti_s"), r.Ti_min_s, r.Ti_max_s, "s");
   gains.Td_s = node.At("Td_s").NonNegativeNumber();
-  if (const auto n = node.Find("N")) gains.N = n->PositiveNumber();
+  NumberInRange(node.At("Td_s"), 0, r.Td_max_s, "s");
+  if (const auto n = node.Find("N")) {
+    gains.N = n->PositiveNumber();
+    NumberInRange(*n, r.N_min, r.N_max, "");
+  }
+  RejectUnknownKeys(node, {"Kp", "Ti_s", "Td_s", "N"});
   return gains;
 }
 
@@ -44,6 +55,7 @@ SwitchedPidGains ReadGainsFile(const std::string& path) {
   SwitchedPidGains gains;
   gains.short_circuit = ReadPidGains(root.At("short_circuit"));
   gains.arc = ReadPidGains(root.At("arc"));
+  RejectUnknownKeys(root, {"schema", "description", "short_circuit", "arc"});
   return gains;
 }
 

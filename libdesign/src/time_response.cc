@@ -318,6 +318,13 @@ TimeResponse RampResponse(const TransferFunction& closed_loop, double slope,
   return response;
 }
 
+// The fine grid's steps at most: the window is followed sample by sample
+// up to here, then with doubling strides, so that the work is bounded by
+// 2^12 + 32 log2(horizon / resolution) steps whatever the options (at
+// 100 kHz the fine grid covers 41 ms, four times the longest settling
+// time a short circuit may ask for).
+constexpr std::size_t kMaxFineSteps = std::size_t{1} << 12;
+
 double SettlingTime_s(const TransferFunction& closed_loop,
                       const SettlingOptions& options) {
   const bool discrete = closed_loop.is_discrete();
@@ -349,8 +356,11 @@ double SettlingTime_s(const TransferFunction& closed_loop,
   // The instant from which the output has stayed inside so far.
   double settled_from = std::abs(previous_deviation) <= tolerance ? 0.0 : infinity;
   int steps_at_this_stride = 0;
+  std::size_t fine_steps = 0;
   while (t < options.horizon_s) {
-    if (t >= options.window_s && ++steps_at_this_stride > 32) {
+    const bool coarse = t >= options.window_s || fine_steps >= kMaxFineSteps;
+    ++fine_steps;
+    if (coarse && ++steps_at_this_stride > 32) {
       sys = sys.Doubled();
       steps_at_this_stride = 1;
     }

@@ -5,6 +5,8 @@
 #include <stdexcept>
 
 #include "gmaw/core/json_file.h"
+#include "gmaw/core/json_keys.h"
+#include "gmaw/core/json_range.h"
 
 namespace gmaw {
 
@@ -47,17 +49,39 @@ CircuitModel ReadCircuitModel(const std::string& path) {
   const JsonDocument document = JsonDocument::Load(path);
   const JsonNode root = document.root();
   root.RequireSchema("gmaw-model/1");
+  const CircuitModelRanges& r = kCircuitModelRanges;
+  // A positive number within its range.
+  const auto read = [](const JsonNode& parent, std::string_view key, double lo, double hi,
+                       std::string_view unit) {
+    const JsonNode node = parent.At(key);
+    lo > 0 ? node.PositiveNumber() : node.NonNegativeNumber();
+    return NumberInRange(node, lo, hi, unit);
+  };
   CircuitModel model;
   const JsonNode known = root.At("known");
-  model.known.L_H = known.At("L_H").PositiveNumber();
-  model.known.RL_ohm = known.At("RL_ohm").PositiveNumber();
+  model.known.L_H = read(known, "L_H", r.L_min_H, r.L_max_H, "H");
+  model.known.RL_ohm = read(known, "RL_ohm", r.resistance_min_ohm, r.resistance_max_ohm, "ohm");
   const JsonNode sc = root.At("short_circuit").At("parameters");
-  model.short_circuit.R1_ohm = sc.At("R1_ohm").PositiveNumber();
-  model.short_circuit.R2_ohm = sc.At("R2_ohm").PositiveNumber();
-  model.short_circuit.C_F = sc.At("C_F").PositiveNumber();
+  model.short_circuit.R1_ohm =
+      read(sc, "R1_ohm", r.resistance_min_ohm, r.resistance_max_ohm, "ohm");
+  model.short_circuit.R2_ohm =
+      read(sc, "R2_ohm", r.resistance_min_ohm, r.resistance_max_ohm, "ohm");
+  model.short_circuit.C_F = read(sc, "C_F", r.C_min_F, r.C_max_F, "F");
   const JsonNode arc = root.At("arc").At("parameters");
-  model.arc.R_arc_ohm = arc.At("R_arc_ohm").PositiveNumber();
-  model.arc.E_ac_V = arc.At("E_ac_V").NonNegativeNumber();
+  model.arc.R_arc_ohm =
+      read(arc, "R_arc_ohm", r.resistance_min_ohm, r.resistance_max_ohm, "ohm");
+  model.arc.E_ac_V = read(arc, "E_ac_V", 0, r.E_ac_max_V, "V");
+  // Every key gmaw-ident writes (ident/model_file.h) and "description".
+  RejectUnknownKeys(root, {"schema", "description", "known", "short_circuit", "arc", "fit",
+                           "identification", "sources", "validation"});
+  RejectUnknownKeys(known, {"L_H", "RL_ohm"});
+  for (const char* phase : {"short_circuit", "arc"}) {
+    RejectUnknownKeys(root.At(phase),
+                      {"parameters", "std_error", "relative_std_error", "ci95", "correlation",
+                       "fit", "residuals", "excluded", "solver", "warnings"});
+  }
+  RejectUnknownKeys(sc, {"R1_ohm", "R2_ohm", "C_F"});
+  RejectUnknownKeys(arc, {"R_arc_ohm", "E_ac_V"});
   return model;
 }
 

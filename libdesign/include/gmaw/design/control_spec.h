@@ -30,7 +30,30 @@
 //                                     run on the arc's gains
 //   "arc_gradient_A_per_s"            G_arc, "turns negative", default 0
 //
-// Keys not named here are ignored (a format is extended by adding keys).
+// Keys not named here (and "description") are refused, with the nearest
+// known key (json_keys.h): a mistyped key would otherwise leave its value
+// at the default.
+//
+// The ranges a file may ask for (kSpecRanges; INTERFACES.md), outside of
+// which ReadControlSpec refuses the value with its JSON path and range:
+//   control_rate_Hz              whole hertz in [10e3, 200e3]: at least ten
+//                                samples in a 1 ms short circuit, and at most
+//                                what the STM32F407's control step allows
+//                                (840 cycles per period at 168 MHz)
+//   computation_delay_samples    [0, 16]
+//   e_w_limits_V                 each in [-1000, 1000] V, max - min >= 1 V
+//   settling_time_s              [1e-6, 10e-3] s in the short circuit,
+//                                [1e-6, 50e-3] s in the arc: a settling time
+//                                longer than the phase (short circuits of a
+//                                few ms, arcs of some ten ms) cannot be seen
+//   settling_band                [0.001, 0.5]
+//   ramp_A_per_s                 [1e3, 1e6] A/s in the short circuit (1 to
+//                                1000 A/ms), [-1e6, 0] A/s in the arc
+//   floor_current_A              [0, 1000] A
+//   u_arc_threshold_V            [1, 100] V (E_W's 100 V at half duty)
+//   gradient_filter_time_s       [0, 1e-3] s
+//   short_circuit_gradient_A_per_s  [1, 1e7] A/s
+//   arc_gradient_A_per_s         [-1e7, 0] A/s
 
 #include <string>
 
@@ -40,6 +63,27 @@
 #include "gmaw/core/json_file.h"
 
 namespace gmaw {
+
+struct ControlSpecRanges {
+  double control_rate_min_Hz = 10e3;
+  double control_rate_max_Hz = 200e3;
+  double e_w_limit_max_V = 1000;  // |E_min|, |E_max|
+  double e_w_span_min_V = 1;
+  double settling_time_min_s = 1e-6;
+  double short_circuit_settling_time_max_s = 10e-3;
+  double arc_settling_time_max_s = 50e-3;
+  double settling_band_min = 0.001;
+  double settling_band_max = 0.5;
+  double short_circuit_ramp_min_A_per_s = 1e3;
+  double ramp_max_A_per_s = 1e6;  // |alpha|
+  double floor_current_max_A = 1000;
+  double u_arc_threshold_min_V = 1;
+  double u_arc_threshold_max_V = 100;
+  double gradient_filter_time_max_s = 1e-3;
+  double gradient_threshold_min_A_per_s = 1;
+  double gradient_threshold_max_A_per_s = 1e7;
+};
+inline constexpr ControlSpecRanges kSpecRanges{};
 
 struct PhaseSpec {
   double settling_time_s = 0;  // of the closed loop's step response

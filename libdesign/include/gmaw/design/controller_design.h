@@ -30,7 +30,10 @@
 // switched closed loop each phase's dI/dt is within `didt_tolerance` of
 // its target and, in the same run without noise (the transient, not the
 // noise the loop feeds back), every phase settles after its switch within
-// the spec's time. A design that misses is returned whole,
+// the spec's time; and the phase detector misses no onset, neither in
+// those two runs nor in any model of the Monte Carlo (a missed onset runs
+// the phase on the other phase's gains: the message says which threshold
+// or gains to change). A design that misses is returned whole,
 // with meets_spec false and a message saying what is missed; the caller
 // decides (gmaw-design exits 3 unless --allow-miss).
 //

@@ -26,6 +26,22 @@ struct PidGains {
   void Validate() const;
 };
 
+// The gains a file may hold (ReadPidGains refuses others with the JSON
+// path and the range; INTERFACES.md). They hold what the design searches
+// (Kp in [1e-3, 1e3] V/A, N in [1, 20], zeros in [1, 1e7] rad/s) with room,
+// and keep every coefficient of the firmware's table a normal float at
+// any control rate of the spec's range.
+struct PidGainsRanges {
+  double Kp_min_V_per_A = 1e-4;
+  double Kp_max_V_per_A = 1e4;
+  double Ti_min_s = 1e-7;
+  double Ti_max_s = 10;
+  double Td_max_s = 10;  // Td in [0, Td_max]
+  double N_min = 0.1;
+  double N_max = 1000;
+};
+inline constexpr PidGainsRanges kPidGainsRanges{};
+
 struct SwitchedPidGains {
   PidGains short_circuit;
   PidGains arc;
@@ -33,11 +49,12 @@ struct SwitchedPidGains {
 
 // Reads one phase's gains object ({"Kp", "Ti_s", "Td_s", "N"}); N defaults
 // to 10 when absent (the paper gives none). Throws InputError with the
-// JSON path.
+// JSON path of a value out of kPidGainsRanges or an unknown key.
 PidGains ReadPidGains(const JsonNode& node);
 nlohmann::ordered_json PidGainsToJson(const PidGains& gains);
 
-// A gmaw-gains/1 file.
+// A gmaw-gains/1 file: "schema", "description", "short_circuit", "arc";
+// any other key is refused.
 SwitchedPidGains ReadGainsFile(const std::string& path);
 
 }  // namespace gmaw

@@ -18,8 +18,9 @@
 //
 // Slow modes nearly cancelled by a zero decay long after the transient; to
 // see whether they ever leave the band, the response is followed on a
-// fine grid over `window_s`, then with strides that double every 32
-// steps up to `horizon_s`.
+// fine grid over `window_s` (but no more than 2^12 steps of it), then with
+// strides that double every 32 steps up to `horizon_s`: the work is bounded
+// whatever the settling time asked for.
 
 #include <vector>
 

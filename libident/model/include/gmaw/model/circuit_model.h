@@ -55,9 +55,29 @@ struct CircuitModel {
 // finite and positive (E_ac may be zero).
 void ValidateCircuitModel(const CircuitModel& model);
 
+// The values a model file may hold (INTERFACES.md): the box gmaw-ident's
+// local search keeps every parameter in (so that every model it writes is
+// read back), in which the exact plant's matrix exponential and the
+// controller's loop stay finite:
+//   L_H [1e-6, 1] H; RL_ohm, R1_ohm, R2_ohm, R_arc_ohm [1e-6, 10] ohm;
+//   C_F [1e-7, 1e4] F; E_ac_V [0, 200] V.
+struct CircuitModelRanges {
+  double L_min_H = 1e-6;
+  double L_max_H = 1.0;
+  double resistance_min_ohm = 1e-6;
+  double resistance_max_ohm = 10.0;
+  double C_min_F = 1e-7;
+  double C_max_F = 1e4;
+  double E_ac_max_V = 200.0;
+};
+inline constexpr CircuitModelRanges kCircuitModelRanges{};
+
 // Reads the "known" and "parameters" parts of a gmaw-model/1 file (a
 // hand-written file with only those is a valid model). Throws InputError
-// with the JSON path of a missing, non-numeric or non-physical value.
+// with the JSON path of a missing, non-numeric or out-of-range value
+// (kCircuitModelRanges, with the range), or of a key that neither
+// gmaw-ident writes nor a hand-written model has ("description"), with
+// the nearest known key.
 CircuitModel ReadCircuitModel(const std::string& path);
 
 }  // namespace gmaw
