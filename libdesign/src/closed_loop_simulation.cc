@@ -10,6 +10,7 @@
 
 #include "gmaw/controller/switched_current_controller.h"
 #include "gmaw/design/controller_config.h"
+#include "gmaw/design/design_file.h"
 #include "gmaw/core/file_io.h"
 #include "gmaw/core/json_file.h"
 #include "gmaw/log/phase_segmentation.h"
@@ -570,6 +571,7 @@ ClosedLoopSimulation SimulateClosedLoopToFiles(const std::string& model_path,
   const CircuitModel model = ReadCircuitModel(model_path);
   const JsonDocument design = JsonDocument::Load(design_path);
   design.root().RequireSchema("gmaw-design/1");
+  RejectUnknownDesignKeys(design.root());
   const ControllerConfig controller = ControllerConfigFromJson(design.root().At("controller"));
   ClosedLoopOptions with_sources = options;
   with_sources.metadata.emplace_back("model_sha256", Sha256OfFile(model_path));

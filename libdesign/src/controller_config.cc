@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "gmaw/core/json_keys.h"
+
 namespace gmaw {
 namespace {
 
@@ -65,7 +67,12 @@ nlohmann::ordered_json PhaseToJson(const PhaseControllerConfig& phase) {
   return json;
 }
 
-PhaseControllerConfig PhaseFromJson(const JsonNode& node) {
+PhaseControllerConfig PhaseFromJson(const JsonNode& node, Phase which) {
+  if (which == Phase::kShortCircuit) {
+    RejectUnknownKeys(node, {"Kp", "b_i", "a_d", "b_d", "ramp_A_per_sample"});
+  } else {
+    RejectUnknownKeys(node, {"Kp", "b_i", "a_d", "b_d", "ramp_A_per_sample", "floor_current_A"});
+  }
   PhaseControllerConfig phase;
   phase.pid.Kp = ExactFloat(node.At("Kp"));
   phase.pid.b_i = ExactFloat(node.At("b_i"));
@@ -156,11 +163,16 @@ ControllerConfig ControllerConfigFromJson(const JsonNode& node) {
   }
   config.e_w_min_V = ExactFloat(limits.At(std::size_t{0}));
   config.e_w_max_V = ExactFloat(limits.At(std::size_t{1}));
-  config.short_circuit = PhaseFromJson(node.At("short_circuit"));
+  RejectUnknownKeys(node, {"discretisation", "control_rate_Hz", "sample_time_s",
+                           "computation_delay_samples", "e_w_limits_V", "short_circuit", "arc",
+                           "detector"});
+  config.short_circuit = PhaseFromJson(node.At("short_circuit"), Phase::kShortCircuit);
   const JsonNode arc = node.At("arc");
-  config.arc = PhaseFromJson(arc);
+  config.arc = PhaseFromJson(arc, Phase::kArc);
   config.arc_floor_current_A = ExactFloat(arc.At("floor_current_A"));
   const JsonNode detector = node.At("detector");
+  RejectUnknownKeys(detector, {"u_arc_threshold_V", "gradient_a", "gradient_b_per_s",
+                               "short_circuit_gradient_A_per_s", "arc_gradient_A_per_s"});
   auto& d = config.detector;
   d.u_arc_threshold_V = ExactFloat(detector.At("u_arc_threshold_V"));
   d.gradient_a = ExactFloat(detector.At("gradient_a"));
@@ -172,6 +184,44 @@ ControllerConfig ControllerConfigFromJson(const JsonNode& node) {
     node.Fail("not a usable controller table: " + Describe(config));
   }
   return config;
+}
+
+std::string FirstControllerConfigDifference(const ControllerConfig& a,
+                                            const ControllerConfig& b) {
+  std::ostringstream out;
+  out.precision(9);
+  bool found = false;
+  const auto compare = [&](const char* key, double x, double y) {
+    if (found || x == y) return;
+    found = true;
+    out << key << " = " << x << " where " << y << " is made";
+  };
+  compare("control_rate_Hz", a.control_rate_Hz, b.control_rate_Hz);
+  compare("sample_time_s", a.sample_time_s, b.sample_time_s);
+  compare("computation_delay_samples", a.computation_delay_samples,
+          b.computation_delay_samples);
+  compare("e_w_limits_V[0]", a.e_w_min_V, b.e_w_min_V);
+  compare("e_w_limits_V[1]", a.e_w_max_V, b.e_w_max_V);
+  const auto phase = [&](const std::string& prefix, const PhaseControllerConfig& x,
+                         const PhaseControllerConfig& y) {
+    compare((prefix + ".Kp").c_str(), x.pid.Kp, y.pid.Kp);
+    compare((prefix + ".b_i").c_str(), x.pid.b_i, y.pid.b_i);
+    compare((prefix + ".a_d").c_str(), x.pid.a_d, y.pid.a_d);
+    compare((prefix + ".b_d").c_str(), x.pid.b_d, y.pid.b_d);
+    compare((prefix + ".ramp_A_per_sample").c_str(), x.ramp_A_per_sample, y.ramp_A_per_sample);
+  };
+  phase("short_circuit", a.short_circuit, b.short_circuit);
+  phase("arc", a.arc, b.arc);
+  compare("arc.floor_current_A", a.arc_floor_current_A, b.arc_floor_current_A);
+  const auto& x = a.detector;
+  const auto& y = b.detector;
+  compare("detector.u_arc_threshold_V", x.u_arc_threshold_V, y.u_arc_threshold_V);
+  compare("detector.gradient_a", x.gradient_a, y.gradient_a);
+  compare("detector.gradient_b_per_s", x.gradient_b_per_s, y.gradient_b_per_s);
+  compare("detector.short_circuit_gradient_A_per_s", x.short_circuit_gradient_A_per_s,
+          y.short_circuit_gradient_A_per_s);
+  compare("detector.arc_gradient_A_per_s", x.arc_gradient_A_per_s, y.arc_gradient_A_per_s);
+  return out.str();
 }
 
 std::string ExactFloatLiteral(float value) {

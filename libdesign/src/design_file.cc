@@ -4,6 +4,7 @@
 
 #include "gmaw/core/file_io.h"
 #include "gmaw/core/json_file.h"
+#include "gmaw/core/json_keys.h"
 
 namespace gmaw {
 namespace {
@@ -185,10 +186,32 @@ void WriteDesignFile(const std::string& path, const ControllerDesign& design,
   WriteFileAtomically(path, DumpJson(DesignToJson(design, sources)));
 }
 
+void RejectUnknownDesignKeys(const JsonNode& root) {
+  RejectUnknownKeys(root, {"schema", "generator", "description", "model", "spec",
+                           "short_circuit", "arc", "controller", "closed_loop", "robustness",
+                           "meets_spec", "message"});
+  if (const auto model = root.Find("model")) {
+    RejectUnknownKeys(*model, {"path", "sha256", "known", "short_circuit", "arc"});
+  }
+  if (const auto spec = root.Find("spec")) {
+    RejectUnknownKeys(*spec, {"path", "sha256", "values"});
+  }
+  for (const char* phase : {"short_circuit", "arc"}) {
+    if (const auto node = root.Find(phase)) {
+      RejectUnknownKeys(*node, {"gains", "zeros_rad_per_s", "high_frequency_gain_V_per_A",
+                                "method", "retuned_in_z_plane", "search", "spec",
+                                "continuous", "discrete", "settling_margin_s",
+                                "fastest_settling_time_s", "control_rate_that_meets_Hz",
+                                "meets_spec", "message"});
+    }
+  }
+}
+
 DesignFile ReadDesignFile(const std::string& path) {
   const JsonDocument document = JsonDocument::Load(path);
   const JsonNode root = document.root();
   root.RequireSchema(kDesignSchema);
+  RejectUnknownDesignKeys(root);
   DesignFile file;
   file.gains.short_circuit = ReadPidGains(root.At("short_circuit").At("gains"));
   file.gains.arc = ReadPidGains(root.At("arc").At("gains"));

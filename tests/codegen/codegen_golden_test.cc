@@ -42,7 +42,8 @@ std::string FixtureDesignText(const std::string& gains_file) {
   design["model"] = {{"path", "data/model-paper.json"},
                      {"sha256", Sha256OfFile(kData + "model-paper.json")}};
   design["spec"] = {{"path", "data/spec-paper.json"},
-                    {"sha256", Sha256OfFile(kData + "spec-paper.json")}};
+                    {"sha256", Sha256OfFile(kData + "spec-paper.json")},
+                    {"values", ControlSpecToJson(spec)}};
   design["short_circuit"]["gains"] = PidGainsToJson(gains.short_circuit);
   design["arc"]["gains"] = PidGainsToJson(gains.arc);
   design["controller"] = ControllerConfigToJson(MakeControllerConfig(gains, spec));

@@ -1,8 +1,12 @@
 #include "gmaw/codegen/gain_table.h"
 
 #include <cstdio>
+#include <stdexcept>
 
 #include "gmaw/core/json_file.h"
+#include "gmaw/design/control_spec.h"
+#include "gmaw/design/design_file.h"
+#include "gmaw/design/pid_gains.h"
 
 namespace gmaw {
 namespace {
@@ -48,9 +52,28 @@ GainTableSource ReadGainTableSource(const std::string& design_path) {
   const JsonDocument document = JsonDocument::Load(design_path);
   const JsonNode root = document.root();
   root.RequireSchema(kDesignSchema);
+  RejectUnknownDesignKeys(root);
   GainTableSource source;
   const JsonNode controller = root.At("controller");
   source.controller = ControllerConfigFromJson(controller);
+  // The table the design's gains make under its spec, by the design's own
+  // code: anything else in $.controller was not what was verified.
+  const ControlSpec spec = ReadControlSpec(root.At("spec").At("values"));
+  const SwitchedPidGains gains{ReadPidGains(root.At("short_circuit").At("gains")),
+                               ReadPidGains(root.At("arc").At("gains"))};
+  try {
+    const ControllerConfig made = MakeControllerConfig(gains, spec);
+    const std::string difference = FirstControllerConfigDifference(source.controller, made);
+    if (!difference.empty()) {
+      source.controller_difference =
+          "$.controller." + difference +
+          " from the design's gains ($.short_circuit.gains, $.arc.gains) under its spec "
+          "($.spec.values): the table is not the one that was verified";
+    }
+  } catch (const std::invalid_argument& error) {
+    root.At("controller").Fail(std::string("the design's gains and spec make no usable table: ") +
+                               error.what());
+  }
   source.meets_spec = root.At("meets_spec").Boolean();
   source.design_sha256 = document.sha256();
   source.model_sha256 = Sha256At(root, "model");

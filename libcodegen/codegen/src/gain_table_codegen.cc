@@ -1,5 +1,6 @@
 #include "gmaw/codegen/gain_table_codegen.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
@@ -26,6 +27,44 @@ std::size_t FirstDifferingLine(const std::string& a, const std::string& b) {
     if (a[i] == '\n') ++line;
   }
   return line;
+}
+
+// `path` with every symbolic link resolved (as far as it exists), which
+// must lie inside the firmware tree `root` (itself resolved): a template
+// or a generated/ that links out of the tree would read or replace a file
+// elsewhere. Throws InputError naming both otherwise.
+fs::path InsideFirmwareTree(const fs::path& root, const fs::path& path) {
+  std::error_code error;
+  fs::path target = path;
+  // A link whose target does not exist (yet) is followed by hand:
+  // weakly_canonical keeps it as it is.
+  for (int links = 0; fs::is_symlink(target, error) && links < 40; ++links) {
+    const fs::path next = fs::read_symlink(target, error);
+    if (error) break;
+    target = next.is_absolute() ? next : target.parent_path() / next;
+  }
+  const fs::path resolved = fs::weakly_canonical(target, error);
+  if (error) {
+    throw InputError(path.string() + ": cannot resolve: " + error.message());
+  }
+  const auto [in_root, in_path] =
+      std::mismatch(root.begin(), root.end(), resolved.begin(), resolved.end());
+  if (in_root != root.end()) {
+    throw InputError(path.string() + ": resolves to " + resolved.string() +
+                     ", outside the firmware tree " + root.string() +
+                     " (a symbolic link out of the tree): refused");
+  }
+  return resolved;
+}
+
+fs::path FirmwareRoot(const std::string& firmware_dir) {
+  std::error_code error;
+  const fs::path root = fs::canonical(firmware_dir, error);
+  if (error || !fs::is_directory(root)) {
+    throw InputError(firmware_dir + ": not a firmware directory" +
+                     (error ? ": " + error.message() : std::string()));
+  }
+  return root;
 }
 
 }  // namespace
@@ -60,6 +99,12 @@ CodegenSummary GenerateGainTable(const CodegenOptions& options) {
   CodegenSummary summary;
   summary.header_path = GainTableHeaderPath(options.firmware_dir);
   const GainTableSource source = ReadGainTableSource(options.design_path);
+  if (!source.controller_difference.empty()) {
+    summary.status = CodegenStatus::kRefused;
+    summary.message = options.design_path + ": " + source.controller_difference +
+                      "; no gain table written (run gmaw-design again)";
+    return summary;
+  }
   if (!source.meets_spec && !options.allow_miss) {
     summary.status = CodegenStatus::kRefused;
     summary.message = options.design_path +
@@ -74,7 +119,12 @@ CodegenSummary GenerateGainTable(const CodegenOptions& options) {
     return summary;
   }
 
+  // Every file read or written is inside the firmware tree, links resolved.
+  const fs::path root = FirmwareRoot(options.firmware_dir);
   const std::string template_path = TemplatePath(options.firmware_dir);
+  InsideFirmwareTree(root, template_path);
+  InsideFirmwareTree(root, fs::path(summary.header_path).parent_path());
+  InsideFirmwareTree(root, summary.header_path);
   const std::string header = RenderTemplate(
       ReadFile(template_path),
       GainTableValues(source, options.power_stage, std::string("gmaw-codegen ") + ToolchainVersion()),

@@ -52,10 +52,16 @@ ControllerConfig MakeControllerConfig(const SwitchedPidGains& gains,
 nlohmann::ordered_json ControllerConfigToJson(const ControllerConfig& config);
 
 // Reads the JSON form back. Throws InputError with the JSON path of a
-// missing key, a discretisation other than "backward difference", a
+// missing or unknown key, a discretisation other than "backward difference", a
 // number that is not exactly a float (the table would not be the one that
 // was verified), or a table that fails ControllerConfigIsValid.
 ControllerConfig ControllerConfigFromJson(const JsonNode& node);
+
+// The first key of the JSON form above (in its order) where `given` and
+// `made` differ, as "short_circuit.Kp = 42.5 where 4.25 is made"; empty
+// when every number is the same (float for float, so the same bits).
+std::string FirstControllerConfigDifference(const ControllerConfig& given,
+                                            const ControllerConfig& made);
 
 // A C++ hexadecimal float literal that is exactly `value`, such as
 // "0x1.99999ap-4f" ("0x0p+0f" for zero, "-0x1p+0f" for -1). Throws

@@ -86,8 +86,15 @@ struct DesignFile {
   std::string spec_sha256;
 };
 
+// Throws InputError with the JSON path of a key the writer above does not
+// write (and "description"), at the top level, in $.model, $.spec and in
+// the phase objects, with the nearest known key ($.controller's keys:
+// ControllerConfigFromJson; the gains': ReadPidGains; $.spec.values':
+// ReadControlSpec).
+void RejectUnknownDesignKeys(const JsonNode& root);
+
 // Throws InputError with the file and JSON path of an unknown schema, a
-// missing or malformed key.
+// missing, malformed or unknown key.
 DesignFile ReadDesignFile(const std::string& path);
 
 }  // namespace gmaw

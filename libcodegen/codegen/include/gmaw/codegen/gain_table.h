@@ -9,7 +9,13 @@
 //   $.meets_spec      whether the design met its spec
 //   $.model.sha256    provenance of the model and the spec it was made from
 //   $.spec.sha256
-// and the design file's own sha256.
+//   $.short_circuit.gains, $.arc.gains, $.spec.values
+//                     the verified gains and the spec: the controller table
+//                     is made again from them (MakeControllerConfig, the
+//                     design's own code) and must equal $.controller number
+//                     for number, or the design is refused
+// and the design file's own sha256. Unknown keys are refused
+// (RejectUnknownDesignKeys).
 //
 // Every float goes into the header as a hexadecimal literal
 // (ExactFloatLiteral), so the firmware runs the very bits the design
@@ -30,6 +36,10 @@ struct GainTableSource {
   std::string design_sha256;
   std::string model_sha256;
   std::string spec_sha256;
+  // Empty when $.controller is what the gains make under the spec;
+  // otherwise the first differing key ("$.controller.short_circuit.Kp =
+  // 42.5 where 4.25 is made ...").
+  std::string controller_difference;
 };
 
 // Reads the keys above from a gmaw-design/1 file. Throws InputError with

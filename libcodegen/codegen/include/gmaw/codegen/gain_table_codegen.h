@@ -8,7 +8,11 @@
 // The header is written atomically (a temporary file renamed over it), so
 // a failure leaves the previous one untouched; when its bytes would not
 // change it is not rewritten at all, so the firmware's build sees nothing
-// to rebuild. A design that missed its spec is refused unless allow_miss.
+// to rebuild. A design that missed its spec is refused unless allow_miss;
+// one whose $.controller is not what its gains make under its spec is
+// refused always (gain_table.h). The template, generated/ and the header
+// are resolved (symbolic links followed) and must stay inside the
+// firmware tree, or nothing is read or written (InputError).
 
 #include <string>
 
