@@ -244,6 +244,16 @@ void ClosedLoopOptions::Validate() const {
           late_detection_s, "finite and > 0");
 }
 
+double ClosedLoopLogRate_Hz(double control_rate_Hz, double wanted_log_rate_Hz) {
+  Require(std::isfinite(control_rate_Hz) && control_rate_Hz > 0, "control_rate_Hz",
+          control_rate_Hz, "finite and > 0");
+  Require(std::isfinite(wanted_log_rate_Hz) && wanted_log_rate_Hz > 0, "log_rate_Hz",
+          wanted_log_rate_Hz, "finite and > 0");
+  const double decimation =
+      std::max(1.0, std::floor(control_rate_Hz / wanted_log_rate_Hz * (1 + kRateRatioTolerance)));
+  return control_rate_Hz / decimation;
+}
+
 ClosedLoopSimulation SimulateClosedLoop(const CircuitModel& model,
                                         const ControllerConfig& controller,
                                         const ClosedLoopOptions& options) {

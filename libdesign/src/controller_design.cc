@@ -67,6 +67,7 @@ void Finish(ControllerDesign* design, const ControllerDesignOptions& options) {
   ClosedLoopOptions run = options.closed_loop;
   run.settling_band =
       std::min(design->spec.short_circuit.settling_band, design->spec.arc.settling_band);
+  run.log_rate_Hz = ClosedLoopLogRate_Hz(design->spec.control_rate_Hz, run.log_rate_Hz);
   design->closed_loop_options = run;
   design->didt_tolerance = options.didt_tolerance;
   if (options.simulate_closed_loop) {

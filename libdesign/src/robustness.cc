@@ -133,6 +133,7 @@ RobustnessResult AssessRobustness(const CircuitModel& nominal,
   // Settling after a switch judged in the spec's band (the tighter one).
   ClosedLoopOptions run = options.closed_loop;
   run.settling_band = std::min(spec.short_circuit.settling_band, spec.arc.settling_band);
+  run.log_rate_Hz = ClosedLoopLogRate_Hz(spec.control_rate_Hz, run.log_rate_Hz);
   ClosedLoopSimulation simulation;
   for (const CircuitModel& model : models) {
     RobustnessSample sample;

@@ -150,6 +150,15 @@ struct ClosedLoopSimulation {
   ClosedLoopResults results;
 };
 
+// The log rate a run at `control_rate_Hz` logs at when `wanted_log_rate_Hz`
+// is asked for: the control rate divided by the whole number
+// max(1, floor(control_rate_Hz / wanted_log_rate_Hz)), so that it divides
+// the control rate and is at least the rate wanted (or the control rate
+// itself, when that is lower): 50 kHz at 100 and 200 kHz, 45 kHz at 45 kHz,
+// 60 kHz at 120 kHz. The design's runs log at this rate, so that any
+// control rate can be verified.
+double ClosedLoopLogRate_Hz(double control_rate_Hz, double wanted_log_rate_Hz);
+
 // Simulates `options.duration_s` of welding `model` under the controller
 // table `controller` (which must satisfy ControllerConfigIsValid). Throws
 // std::invalid_argument on invalid options, table or model, or a log rate
