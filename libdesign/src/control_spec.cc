@@ -90,11 +90,10 @@ PhaseSpec ReadPhaseSpec(const JsonNode& node, Phase phase) {
   } else {
     NumberInRange(ramp, -kSpecRanges.ramp_max_A_per_s, 0, "A/s");
   }
+  // The arc's keys are checked once its floor is read (a floor in another
+  // unit is a unit violation first).
   if (short_circuit) {
     RejectUnknownKeys(node, {"settling_time_s", "settling_band", "ramp_A_per_s"});
-  } else {
-    RejectUnknownKeys(node,
-                      {"settling_time_s", "settling_band", "ramp_A_per_s", "floor_current_A"});
   }
   return spec;
 }
@@ -200,6 +199,7 @@ ControlSpec ReadControlSpec(const JsonNode& root) {
     spec.floor_current_A = floor->NonNegativeNumber();
     NumberInRange(*floor, 0, kSpecRanges.floor_current_max_A, "A");
   }
+  RejectUnknownKeys(arc, {"settling_time_s", "settling_band", "ramp_A_per_s", "floor_current_A"});
   SwitchingSpec& w = spec.switching;
   w.short_circuit_gradient_A_per_s = 0.25 * spec.short_circuit.ramp_A_per_s;
   if (const auto switching = root.Find("switching")) {

@@ -27,13 +27,28 @@ std::size_t KeyEditDistance(std::string_view a, std::string_view b) {
 
 std::string NearestKnownKey(std::string_view key,
                             std::initializer_list<std::string_view> known) {
+  // Of equally distant keys, the one sharing the longest start with `key`
+  // ("Ti" is as far from "Kp" as from "Ti_s").
+  const auto common_start = [&](std::string_view candidate) {
+    std::size_t n = 0;
+    while (n < key.size() && n < candidate.size() &&
+           std::tolower(static_cast<unsigned char>(key[n])) ==
+               std::tolower(static_cast<unsigned char>(candidate[n]))) {
+      ++n;
+    }
+    return n;
+  };
   std::string_view best;
   std::size_t best_distance = 0;
+  std::size_t best_start = 0;
   for (const std::string_view candidate : known) {
     const std::size_t distance = KeyEditDistance(key, candidate);
-    if (best.empty() || distance < best_distance) {
+    const std::size_t start = common_start(candidate);
+    if (best.empty() || distance < best_distance ||
+        (distance == best_distance && start > best_start)) {
       best = candidate;
       best_distance = distance;
+      best_start = start;
     }
   }
   return std::string(best);

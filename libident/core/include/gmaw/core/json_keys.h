@@ -9,8 +9,8 @@
 // throws InputError "file: $.short_circuit.overshoot_max: unknown key;
 // did you mean \"settling_band\"? (known here: settling_time_s,
 // settling_band, ...)". The suggestion is the known key nearest in edit
-// distance (Levenshtein, case-insensitive; the first of equals in the
-// order given).
+// distance (Levenshtein, case-insensitive; of equals, the one sharing the
+// longest start with the key, then the first in the order given).
 
 #include <cstddef>
 #include <initializer_list>

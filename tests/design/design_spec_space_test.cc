@@ -1,0 +1,186 @@
+// The design over the whole spec space: random specs in and around the
+// documented ranges either design (meets_spec true or false) or are
+// refused as input, never throw anything else and never take long; every
+// control rate from 10 to 200 kHz is verified; an arc that re-ignites at
+// or below its floor current does not crash the closed loop; a missed
+// phase onset is a miss.
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "gmaw/core/errors.h"
+#include "gmaw/core/file_io.h"
+#include "gmaw/core/json_file.h"
+#include "gmaw/core/random.h"
+#include "gmaw/design/closed_loop_simulation.h"
+#include "gmaw/design/control_spec.h"
+#include "gmaw/design/controller_design.h"
+#include "gmaw/design/time_response.h"
+
+namespace gmaw {
+namespace {
+
+const std::string kData = GMAW_SOURCE_DIR "/data/";
+// A design of the spec space's corners takes a few seconds at most with
+// the shortened verification below; a hang is minutes.
+constexpr double kMaxDesignTime_s = 30.0;
+
+CircuitModel PaperModel() { return ReadCircuitModel(kData + "model-paper.json"); }
+
+// The whole design, with a shorter closed loop and Monte Carlo.
+ControllerDesignOptions QuickDesign() {
+  ControllerDesignOptions options;
+  options.closed_loop.duration_s = 0.1;
+  options.robustness.models = 32;
+  return options;
+}
+
+// 10^U(log10 lo, log10 hi).
+double LogUniform(Random& random, double lo, double hi) {
+  return std::pow(10.0, random.Uniform(std::log10(lo), std::log10(hi)));
+}
+
+// A spec drawn over the documented ranges, a few values a little outside.
+nlohmann::json RandomSpec(Random& random) {
+  const auto maybe_outside = [&](double value, double lo, double hi) {
+    const double u = random.Uniform();
+    return u < 0.05 ? lo * 0.5 : u > 0.95 ? hi * 2 : value;
+  };
+  nlohmann::json spec;
+  spec["schema"] = "gmaw-spec/1";
+  spec["control_rate_Hz"] =
+      std::round(maybe_outside(LogUniform(random, 10e3, 200e3), 10e3, 200e3));
+  spec["computation_delay_samples"] = static_cast<int>(random.Uniform(0, 3));
+  const double e_min = random.Uniform(-20, 5);
+  spec["e_w_limits_V"] = {e_min, e_min + LogUniform(random, 1, 500)};
+  spec["short_circuit"] = {
+      {"settling_time_s", maybe_outside(LogUniform(random, 1e-6, 10e-3), 1e-6, 10e-3)},
+      {"settling_band", LogUniform(random, 0.001, 0.5)},
+      {"ramp_A_per_s", maybe_outside(LogUniform(random, 1e3, 1e6), 1e3, 1e6)}};
+  spec["arc"] = {{"settling_time_s", LogUniform(random, 1e-6, 50e-3)},
+                 {"settling_band", LogUniform(random, 0.001, 0.5)},
+                 {"ramp_A_per_s", -LogUniform(random, 1e3, 1e6)},
+                 {"floor_current_A", random.Uniform(0, 400)}};
+  spec["switching"] = {{"u_arc_threshold_V", random.Uniform(1, 40)},
+                       {"gradient_filter_time_s", LogUniform(random, 1e-6, 1e-3)}};
+  return spec;
+}
+
+enum class Outcome { kDesigned, kRefused, kOther };
+
+Outcome Design(const nlohmann::json& spec_json, std::string* detail) {
+  try {
+    const JsonDocument document = JsonDocument::Parse(spec_json.dump(), "spec.json");
+    const ControlSpec spec = ReadControlSpec(document.root());
+    DesignController(PaperModel(), spec, QuickDesign());
+    return Outcome::kDesigned;
+  } catch (const InputError& error) {
+    *detail = error.what();
+    return Outcome::kRefused;
+  } catch (const std::exception& error) {
+    *detail = error.what();
+    return Outcome::kOther;
+  }
+}
+
+TEST(DesignSpecSpace, EveryRandomSpecDesignsOrIsRefusedInBoundedTime) {
+  Random random(20261217);
+  int designed = 0;
+  for (int k = 0; k < 24; ++k) {
+    const nlohmann::json spec = RandomSpec(random);
+    std::string detail;
+    const auto start = std::chrono::steady_clock::now();
+    const Outcome outcome = Design(spec, &detail);
+    const double elapsed_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_NE(outcome, Outcome::kOther) << spec.dump() << "\n" << detail;
+    EXPECT_LT(elapsed_s, kMaxDesignTime_s) << spec.dump();
+    designed += outcome == Outcome::kDesigned;
+  }
+  EXPECT_GE(designed, 12) << "most of the draws lie inside the ranges";
+}
+
+TEST(DesignSpecSpace, EveryControlRateFrom10To200kHzIsVerified) {
+  for (const double rate : {10e3, 20e3, 25e3, 40e3, 45e3, 50e3, 100e3, 200e3}) {
+    ControlSpec spec = ReadControlSpec(kData + "spec-paper.json");
+    spec.control_rate_Hz = rate;
+    ControllerDesignOptions options = QuickDesign();
+    options.assess_robustness = false;
+    const ControllerDesign design = DesignController(PaperModel(), spec, options);
+    ASSERT_TRUE(design.closed_loop) << rate;
+    EXPECT_GT(design.closed_loop->results.short_circuit.phases, 0u) << rate;
+    const double log_rate_Hz = design.closed_loop_options.log_rate_Hz;
+    EXPECT_EQ(std::fmod(rate, log_rate_Hz), 0.0) << rate;
+    EXPECT_GE(log_rate_Hz, std::min(rate, 50e3)) << rate;
+  }
+}
+
+TEST(DesignSpecSpace, AShortCircuitTooFastForTheRateSaysTheFastestSettlingItAllows) {
+  ControlSpec spec = ReadControlSpec(kData + "spec-paper.json");
+  spec.control_rate_Hz = 20e3;  // 125 us is two and a half periods
+  ControllerDesignOptions options = QuickDesign();
+  options.assess_robustness = false;
+  const ControllerDesign design = DesignController(PaperModel(), spec, options);
+  EXPECT_FALSE(design.meets_spec);
+  EXPECT_TRUE(std::isfinite(design.short_circuit.fastest_settling_time_s));
+  EXPECT_GT(design.short_circuit.fastest_settling_time_s, spec.short_circuit.settling_time_s);
+  EXPECT_NE(design.message.find("the fastest settling at 20000 Hz"), std::string::npos)
+      << design.message;
+}
+
+TEST(DesignSpecSpace, TheLogRateDividesTheControlRateAndIsAtLeastTheOneWanted) {
+  EXPECT_EQ(ClosedLoopLogRate_Hz(100e3, 50e3), 50e3);
+  EXPECT_EQ(ClosedLoopLogRate_Hz(200e3, 50e3), 50e3);
+  EXPECT_EQ(ClosedLoopLogRate_Hz(120e3, 50e3), 60e3);
+  EXPECT_EQ(ClosedLoopLogRate_Hz(45e3, 50e3), 45e3);
+  EXPECT_EQ(ClosedLoopLogRate_Hz(10e3, 50e3), 10e3);
+}
+
+TEST(DesignSpecSpace, AnArcFloorAtOrAboveTheReignitionCurrentIsAMissNotACrash) {
+  for (const double floor_A : {250.0, 300.0}) {
+    ControlSpec spec = ReadControlSpec(kData + "spec-paper.json");
+    spec.floor_current_A = floor_A;  // the run re-ignites at 250 A
+    ControllerDesignOptions options = QuickDesign();
+    options.assess_robustness = false;
+    const ControllerDesign design = DesignController(PaperModel(), spec, options);
+    ASSERT_TRUE(design.closed_loop);
+    EXPECT_GT(design.closed_loop->results.arc.phases, 0u);
+    EXPECT_FALSE(design.meets_spec) << "an arc without a ramp is not the ramp asked for";
+  }
+}
+
+TEST(DesignSpecSpace, AMissedShortCircuitOnsetInTheMonteCarloIsAMissThatSaysWhatToChange) {
+  ControlSpec spec = ReadControlSpec(kData + "spec-paper.json");
+  // Half the ramp: a process whose arc voltage is 30 % below the model's
+  // lets the arc's PID cut E_W before the gradient gets there.
+  spec.switching.short_circuit_gradient_A_per_s = 30000;
+  const ControllerDesign design = DesignController(PaperModel(), spec);
+  ASSERT_TRUE(design.robustness);
+  ASSERT_GT(design.robustness->short_circuit.models_missing_detections, 0u);
+  EXPECT_FALSE(design.meets_spec);
+  EXPECT_NE(design.message.find("short_circuit_gradient_A_per_s"), std::string::npos)
+      << design.message;
+}
+
+TEST(DesignSpecSpace, ASettlingTimeSearchIsBoundedWhateverItsWindow) {
+  // A stable second-order loop, followed over a window of a million samples.
+  const TransferFunction loop{Polynomial::Constant(0.04), Polynomial({1.0, -1.6, 0.64}),
+                              1e-5};
+  SettlingOptions options;
+  options.window_s = 10.0;
+  options.horizon_s = 10.0;
+  const auto start = std::chrono::steady_clock::now();
+  const double settling_s = SettlingTime_s(loop, options);
+  const double elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_TRUE(std::isfinite(settling_s));
+  EXPECT_LT(elapsed_s, 0.5) << "2^12 fine steps, then doubling strides";
+}
+
+}  // namespace
+}  // namespace gmaw
