@@ -26,10 +26,17 @@ double VelocityConstant(const TransferFunction& L) {
 }
 
 // t_r: the short circuit's duration, or the arc's ramp down to its floor.
+// The longest arc ramp judged: an arc lasts some ten milliseconds (the
+// paper's 12.6 ms; the spec's longest arc settling time), so a ramp that
+// would take longer to reach its floor (a slow ramp from a high current) is
+// judged over this much of it, and the step response's cost stays bounded.
+constexpr double kMaxArcRampDuration_s = 50e-3;
+
 double RampDuration(const PhaseSpec& spec, const PhaseOnset& onset,
                     const LoopAnalysisOptions& options) {
   if (spec.ramp_A_per_s < 0 && onset.floor_current_A < onset.current_A) {
-    return (onset.current_A - onset.floor_current_A) / -spec.ramp_A_per_s;
+    return std::min(kMaxArcRampDuration_s,
+                    (onset.current_A - onset.floor_current_A) / -spec.ramp_A_per_s);
   }
   return options.short_circuit_duration_s;
 }

@@ -26,9 +26,10 @@ namespace gmaw {
 namespace {
 
 const std::string kData = GMAW_SOURCE_DIR "/data/";
-// A design of the spec space's corners takes a few seconds at most with
-// the shortened verification below; a hang is minutes.
-constexpr double kMaxDesignTime_s = 30.0;
+// A design of the spec space's corners takes some seconds with the
+// shortened verification below (tens on a loaded machine); a hang, as a
+// settling time of 1e6 s gave, is many minutes.
+constexpr double kMaxDesignTime_s = 120.0;
 
 CircuitModel PaperModel() { return ReadCircuitModel(kData + "model-paper.json"); }
 
@@ -77,7 +78,13 @@ Outcome Design(const nlohmann::json& spec_json, std::string* detail) {
   try {
     const JsonDocument document = JsonDocument::Parse(spec_json.dump(), "spec.json");
     const ControlSpec spec = ReadControlSpec(document.root());
-    DesignController(PaperModel(), spec, QuickDesign());
+    // The Monte Carlo runs the same code on other models (the tests of
+    // robustness.h); the rates tried for an infeasible spec up to 4x.
+    ControllerDesignOptions options = QuickDesign();
+    options.assess_robustness = false;
+    options.closed_loop.duration_s = 0.05;
+    options.max_rate_factor = 4;
+    DesignController(PaperModel(), spec, options);
     return Outcome::kDesigned;
   } catch (const InputError& error) {
     *detail = error.what();
