@@ -18,6 +18,7 @@
 #include "gmaw/codegen/gain_table_codegen.h"
 #include "gmaw/core/errors.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
 #include "testing/scratch_dir.h"
 

@@ -12,6 +12,7 @@
 
 #include "gmaw/core/errors.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
 #include "gmaw/core/json_keys.h"
 #include "gmaw/design/control_spec.h"

@@ -95,10 +95,18 @@ Outcome Design(const nlohmann::json& spec_json, std::string* detail) {
   }
 }
 
+// Under AddressSanitizer each design runs several times slower: the first
+// third of the same seeded draws keeps the sanitizer stage's time.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kRandomSpecs = 8;
+#else
+constexpr int kRandomSpecs = 24;
+#endif
+
 TEST(DesignSpecSpace, EveryRandomSpecDesignsOrIsRefusedInBoundedTime) {
   Random random(20261217);
   int designed = 0;
-  for (int k = 0; k < 24; ++k) {
+  for (int k = 0; k < kRandomSpecs; ++k) {
     const nlohmann::json spec = RandomSpec(random);
     std::string detail;
     const auto start = std::chrono::steady_clock::now();
@@ -109,7 +117,7 @@ TEST(DesignSpecSpace, EveryRandomSpecDesignsOrIsRefusedInBoundedTime) {
     EXPECT_LT(elapsed_s, kMaxDesignTime_s) << spec.dump();
     designed += outcome == Outcome::kDesigned;
   }
-  EXPECT_GE(designed, 12) << "most of the draws lie inside the ranges";
+  EXPECT_GE(designed, kRandomSpecs / 2) << "most of the draws lie inside the ranges";
 }
 
 TEST(DesignSpecSpace, EveryControlRateFrom10To200kHzIsVerified) {

@@ -33,8 +33,10 @@ std::vector<std::filesystem::path> SeedsOf(const fuzz::JsonReader& reader) {
   for (const char* folder : {"data", "tests/golden"}) {
     for (const auto& file : FilesIn(folder)) {
       if (file.extension() != ".json") continue;
-      if (ReadFile(file.string()).find(std::string("\"") + reader.schema + "\"") !=
-          std::string::npos) {
+      // The file's own schema, not one quoted inside it (design.json holds
+      // its spec, gmaw-spec/1, and is no spec).
+      const nlohmann::json document = nlohmann::json::parse(ReadFile(file.string()));
+      if (document.is_object() && document.value("schema", "") == reader.schema) {
         seeds.push_back(file);
       }
     }

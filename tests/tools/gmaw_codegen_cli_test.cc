@@ -19,6 +19,7 @@
 #include "gmaw/core/file_io.h"
 #include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
+#include "gmaw/core/output_manifest.h"
 #include "testing/parse_tool_options.h"
 #include "testing/scratch_dir.h"
 
@@ -118,6 +119,30 @@ TEST_F(GmawCodegenTool, RefusesADesignThatMissesItsSpecWithExit3AndKeepsThePrevi
   EXPECT_EQ(run.status, kExitUnusableResult);
   EXPECT_THAT(run.output, HasSubstr("misses its spec"));
   EXPECT_EQ(ReadFile(Header()), previous);
+}
+
+TEST_F(GmawCodegenTool, RefusesADesignFromAMixedOutputFolderAndKeepsThePreviousHeader) {
+  // A pipeline output folder whose manifest lists another design.json: a
+  // commit interrupted between its renames, or a design copied in later.
+  const std::string out = Path("out");
+  fs::create_directories(out);
+  WriteFileAtomically(out + "/design.json", ReadFile(kDesign));
+  WriteOutputManifest(out, {{"design.json", Sha256Hex("the design of another run")}},
+                      /*complete=*/true);
+  ASSERT_EQ(Codegen(kDesign).status, kExitOk);
+  const std::string previous = ReadFile(Header());
+  const ToolRun mixed = Codegen(out + "/design.json");
+  EXPECT_EQ(mixed.status, kExitUnusableResult);
+  EXPECT_THAT(mixed.output, HasSubstr("mixed set"));
+  EXPECT_EQ(ReadFile(Header()), previous);
+
+  WriteOutputManifest(out, {{"design.json", Sha256OfFile(out + "/design.json")}},
+                      /*complete=*/false);
+  EXPECT_EQ(Codegen(out + "/design.json").status, kExitUnusableResult)
+      << "a commit that did not finish";
+  WriteOutputManifest(out, {{"design.json", Sha256OfFile(out + "/design.json")}},
+                      /*complete=*/true);
+  EXPECT_EQ(Codegen(out + "/design.json").status, kExitOk);
 }
 
 TEST_F(GmawCodegenTool, WritesADesignThatMissesItsSpecWhenAllowedAndSaysSoInTheHeader) {

@@ -9,6 +9,7 @@
 
 #include "gmaw/codegen/version.h"
 #include "gmaw/core/errors.h"
+#include "gmaw/core/output_manifest.h"
 #include "gmaw/core/file_io.h"
 #include "gmaw/core/output_files.h"
 
@@ -99,6 +100,15 @@ CodegenSummary GenerateGainTable(const CodegenOptions& options) {
 
   CodegenSummary summary;
   summary.header_path = GainTableHeaderPath(options.firmware_dir);
+  // A design.json from a pipeline's output folder must be of the run the
+  // folder's manifest lists (output_manifest.h).
+  try {
+    CheckAgainstOutputManifest(options.design_path);
+  } catch (const UnusableResult& mixed) {
+    summary.status = CodegenStatus::kRefused;
+    summary.message = std::string(mixed.what()) + "; no gain table written";
+    return summary;
+  }
   const GainTableSource source = ReadGainTableSource(options.design_path);
   if (!source.controller_difference.empty()) {
     summary.status = CodegenStatus::kRefused;
