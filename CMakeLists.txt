@@ -22,14 +22,17 @@ include(GNUInstallDirs)
 include(cmake/GmawWarnings.cmake)
 include(cmake/GmawPart.cmake)
 
-# The sanitizer build's own type: -O1 (the sanitizers' recommendation: fast
-# enough to run, a stack trace that still points at the line) with NDEBUG
-# as the release, and line tables only: all a sanitizer's stack trace needs,
-# at a fraction of full debug information's compile and link time.
-set(CMAKE_C_FLAGS_SANITIZE "-O1 -g1 -DNDEBUG" CACHE STRING "C flags of the Sanitize build type")
-set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g1 -DNDEBUG" CACHE STRING "C++ flags of the Sanitize build type")
+# The sanitizer build's own type: -O2 with NDEBUG as the release (at -O1
+# the instrumented closed-loop and Monte Carlo tests ran twice as long as
+# the compile time it saved), and line tables only: all a sanitizer's stack
+# trace needs, at a fraction of full debug information's compile and link
+# time.
+set(CMAKE_C_FLAGS_SANITIZE "-O2 -g1 -DNDEBUG" CACHE STRING "C flags of the Sanitize build type")
+set(CMAKE_CXX_FLAGS_SANITIZE "-O2 -g1 -DNDEBUG" CACHE STRING "C++ flags of the Sanitize build type")
+# The sanitizers instrument gmaw's own code, the parts and the tools
+# (gmaw_sanitize, cmake/GmawPart.cmake); every program links their
+# runtimes.
 if(GMAW_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

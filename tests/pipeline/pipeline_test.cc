@@ -94,6 +94,29 @@ TEST(PipelineFailures, AMalformedLogStopsAtTheFirstStepWithExit2AndChangesNothin
   earlier.ExpectUntouched();
 }
 
+TEST(PipelineFailures, ALogWithoutESubWIsMeasuredAndStopsAtIdentificationSayingSo) {
+  ScratchDir scratch;
+  const EarlierRun earlier(scratch.path());
+  // A welding monitor's export: time, current and voltage, no E_W.
+  const fs::path log = scratch.path() / "monitor.csv";
+  std::istringstream sample(ReadFile((kSourceDir / "data" / "openloop-paper.csv").string()));
+  std::string text = "t_s,i_w_A,u_arc_V\n", line;
+  while (std::getline(sample, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 't') continue;
+    const std::size_t first = line.find(','), second = line.find(',', first + 1);
+    text += line.substr(0, first) + line.substr(second) + "\n";
+  }
+  WriteText(log, text);
+  std::ostringstream progress;
+  const PipelineSummary summary = RunPipeline(earlier.Options(log.string()), progress);
+  EXPECT_EQ(summary.exit_status, kExitBadInput);
+  ASSERT_GE(summary.steps.size(), 2u);
+  EXPECT_EQ(summary.steps[0].name, "measure");
+  EXPECT_EQ(summary.steps[0].exit_status, 0) << summary.steps[0].message;
+  EXPECT_EQ(summary.steps.back().name, "identify");
+  earlier.ExpectUntouched();
+}
+
 TEST(PipelineFailures, ALogWithoutShortCircuitsStopsAtIdentificationWithExit2) {
   ScratchDir scratch;
   const EarlierRun earlier(scratch.path());

@@ -90,6 +90,10 @@ TEST(GmawIdentCli, MissingOrNonPhysicalKnownValuesAreRefusedNamingTheKey) {
   EXPECT_THAT(message("L_H=0,RL_ohm=0.016"), HasSubstr("L_H"));
   EXPECT_THAT(message("L_H=inf,RL_ohm=0.016"), HasSubstr("must be finite and positive"));
   EXPECT_THAT(message("L_H=180uH,RL_ohm=0.016"), HasSubstr("not a number"));
+  EXPECT_THAT(message("L_H=1e300,RL_ohm=0.016"),
+              HasSubstr("L_H = 1e300 is outside the accepted range [1e-06, 1] H"));
+  EXPECT_THAT(message("L_H=1.8e-4,RL_ohm=100"),
+              HasSubstr("RL_ohm = 100 is outside the accepted range [1e-06, 10] ohm"));
   EXPECT_THAT(message("L_H=1.8e-4,RL_ohm=0.016,C_F=2"), HasSubstr("unknown key 'C_F'"));
   EXPECT_THAT(message("L_H=1.8e-4,L_H=2e-4,RL_ohm=0.016"), HasSubstr("given twice"));
   EXPECT_THAT(message("L_H"), HasSubstr("is not KEY=VALUE"));

@@ -237,8 +237,9 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
   const bool done =
       step("measure",
            [&] {
-             LogReadOptions read = options.log_options;
-             read.require_source_voltage = true;
+             // Measuring needs no E_W (a welding monitor records only U
+             // and I); identifying does, and says so.
+             const LogReadOptions& read = options.log_options;
              for (const std::string& path : options.log_paths) {
                run.logs.push_back(ReadWeldLog(path, read));
                run.measured.push_back(ComputeWeldMetrics(run.logs.back()));

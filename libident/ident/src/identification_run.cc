@@ -105,6 +105,16 @@ SourceParameters ParseKnownValues(std::string_view text) {
     if (seen == nullptr) {
       throw InputError("--known: unknown key '" + key + "' (expected L_H and RL_ohm)");
     }
+    // The box a model file may hold (circuit_model.h): outside it the
+    // plant's matrix exponential and every fit are meaningless.
+    const CircuitModelRanges& ranges = kCircuitModelRanges;
+    const double lo = key == "L_H" ? ranges.L_min_H : ranges.resistance_min_ohm;
+    const double hi = key == "L_H" ? ranges.L_max_H : ranges.resistance_max_ohm;
+    if (value < lo || value > hi) {
+      throw InputError("--known: " + key + " = " + value_text + " is outside the accepted range [" +
+                       FormatDouble("%g", lo) + ", " + FormatDouble("%g", hi) + "] " +
+                       (key == "L_H" ? "H" : "ohm") + " of a welding source and its cable");
+    }
     if (*seen) throw InputError("--known: " + key + " is given twice");
     *seen = true;
     (key == "L_H" ? known.L_H : known.RL_ohm) = value;
