@@ -29,10 +29,8 @@ include(cmake/GmawPart.cmake)
 # time.
 set(CMAKE_C_FLAGS_SANITIZE "-O2 -g1 -DNDEBUG" CACHE STRING "C flags of the Sanitize build type")
 set(CMAKE_CXX_FLAGS_SANITIZE "-O2 -g1 -DNDEBUG" CACHE STRING "C++ flags of the Sanitize build type")
-# The sanitizers instrument gmaw's own code, the parts and the tools
-# (gmaw_sanitize, cmake/GmawPart.cmake); every program links their
-# runtimes.
 if(GMAW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

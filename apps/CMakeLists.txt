@@ -15,7 +15,6 @@ foreach(tool metrics sim ident design codegen pipeline)
       target_precompile_headers(gmaw-${tool} REUSE_FROM gmaw-metrics)
     endif()
     gmaw_warnings(gmaw-${tool})
-    gmaw_sanitize(gmaw-${tool})
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
       # The false positive of cmake/GmawWarnings.cmake, as the precompiled
       # header reports it.

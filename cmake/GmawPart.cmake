@@ -1,18 +1,3 @@
-# gmaw_sanitize(TARGET): with GMAW_SANITIZE, AddressSanitizer and
-# UndefinedBehaviorSanitizer instrument the target's code. The parts and
-# the tools get it; the test programs' own code (their assertions and
-# fixtures) does not: instrumenting gtest's macros was two thirds of the
-# sanitizer build, and what is tested, the parts, is instrumented where it
-# is compiled; a suite that tests header-only code is instrumented too
-# (tests/CMakeLists.txt, INSTRUMENTED). Uninstrumented code links and runs
-# with the runtimes.
-function(gmaw_sanitize target)
-  if(GMAW_SANITIZE)
-    target_compile_options(${target} PRIVATE
-      -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  endif()
-endfunction()
-
 # gmaw_part(NAME [DEPENDS part...] [PUBLIC_LIBS lib...] [PRIVATE_LIBS lib...])
 #
 # One part of gmaw: a static library gmaw_NAME (alias gmaw::NAME) built from
@@ -34,6 +19,5 @@ function(gmaw_part name)
   target_link_libraries(gmaw_${name} PUBLIC ${depends} ${PART_PUBLIC_LIBS}
                                      PRIVATE ${PART_PRIVATE_LIBS})
   gmaw_warnings(gmaw_${name})
-  gmaw_sanitize(gmaw_${name})
   install(TARGETS gmaw_${name})
 endfunction()
