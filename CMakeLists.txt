@@ -1,4 +1,11 @@
 cmake_minimum_required(VERSION 3.25)
+# The sanitizer build's own type: -O2 with NDEBUG as the release, so that
+# the instrumented closed-loop and Monte Carlo tests run in minutes, not
+# hours, and line tables only: all a sanitizer's stack trace needs. Set
+# before project(): enabling a language creates a custom type's flags in
+# the cache, empty, and a set(CACHE) after it would leave them so (-O0).
+set(CMAKE_C_FLAGS_SANITIZE "-O2 -g1 -DNDEBUG" CACHE STRING "C flags of the Sanitize build type")
+set(CMAKE_CXX_FLAGS_SANITIZE "-O2 -g1 -DNDEBUG" CACHE STRING "C++ flags of the Sanitize build type")
 project(gmaw VERSION 0.1.0 LANGUAGES C CXX)
 
 # gmaw: identification, control design and firmware generation for the
@@ -22,13 +29,6 @@ include(GNUInstallDirs)
 include(cmake/GmawWarnings.cmake)
 include(cmake/GmawPart.cmake)
 
-# The sanitizer build's own type: -O2 with NDEBUG as the release (at -O1
-# the instrumented closed-loop and Monte Carlo tests ran twice as long as
-# the compile time it saved), and line tables only: all a sanitizer's stack
-# trace needs, at a fraction of full debug information's compile and link
-# time.
-set(CMAKE_C_FLAGS_SANITIZE "-O2 -g1 -DNDEBUG" CACHE STRING "C flags of the Sanitize build type")
-set(CMAKE_CXX_FLAGS_SANITIZE "-O2 -g1 -DNDEBUG" CACHE STRING "C++ flags of the Sanitize build type")
 if(GMAW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

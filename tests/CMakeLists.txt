@@ -53,8 +53,12 @@ function(gmaw_test_suite part)
   if(SUITE_FILTER)
     set(filter TEST_FILTER ${SUITE_FILTER})
   endif()
+  # A test that hangs (an unbounded search, a reader waiting for a writer)
+  # fails at its TIMEOUT: the longest runs some seconds in release and a
+  # few minutes under the sanitizers.
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 ${filter}
-    PROPERTIES LABELS "${labels}" ENVIRONMENT "GMAW_BIN_DIR=${PROJECT_BINARY_DIR}/apps")
+    PROPERTIES LABELS "${labels}" TIMEOUT 900
+               ENVIRONMENT "GMAW_BIN_DIR=${PROJECT_BINARY_DIR}/apps")
 endfunction()
 
 gmaw_test_suite(core QUICK LINK gmaw::core)

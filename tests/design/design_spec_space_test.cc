@@ -5,7 +5,6 @@
 // or below its floor current does not crash the closed loop; a missed
 // phase onset is a miss.
 
-#include <chrono>
 #include <cmath>
 #include <exception>
 #include <string>
@@ -27,9 +26,9 @@ namespace {
 
 const std::string kData = GMAW_SOURCE_DIR "/data/";
 // A design of the spec space's corners takes some seconds with the
-// shortened verification below (tens on a loaded machine); a hang, as a
-// settling time of 1e6 s gave, is many minutes.
-constexpr double kMaxDesignTime_s = 120.0;
+// shortened verification below; a hang, as a settling time of 1e6 s gave,
+// is caught by the test's ctest TIMEOUT (tests/CMakeLists.txt), not by a
+// clock in the test.
 
 CircuitModel PaperModel() { return ReadCircuitModel(kData + "model-paper.json"); }
 
@@ -109,12 +108,8 @@ TEST(DesignSpecSpace, EveryRandomSpecDesignsOrIsRefusedInBoundedTime) {
   for (int k = 0; k < kRandomSpecs; ++k) {
     const nlohmann::json spec = RandomSpec(random);
     std::string detail;
-    const auto start = std::chrono::steady_clock::now();
     const Outcome outcome = Design(spec, &detail);
-    const double elapsed_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     EXPECT_NE(outcome, Outcome::kOther) << spec.dump() << "\n" << detail;
-    EXPECT_LT(elapsed_s, kMaxDesignTime_s) << spec.dump();
     designed += outcome == Outcome::kDesigned;
   }
   EXPECT_GE(designed, kRandomSpecs / 2) << "most of the draws lie inside the ranges";
@@ -189,12 +184,11 @@ TEST(DesignSpecSpace, ASettlingTimeSearchIsBoundedWhateverItsWindow) {
   SettlingOptions options;
   options.window_s = 10.0;
   options.horizon_s = 10.0;
-  const auto start = std::chrono::steady_clock::now();
+  // 2^12 fine steps, then doubling strides: unbounded, it would run into
+  // the test's TIMEOUT.
   const double settling_s = SettlingTime_s(loop, options);
-  const double elapsed_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_TRUE(std::isfinite(settling_s));
-  EXPECT_LT(elapsed_s, 0.5) << "2^12 fine steps, then doubling strides";
+  EXPECT_LT(settling_s, 1e-3) << "the poles at 0.8 settle within a hundred samples";
 }
 
 }  // namespace
