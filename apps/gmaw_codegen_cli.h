@@ -1,5 +1,5 @@
 #pragma once
-// gmaw-codegen --design D.json [--firmware DIR] [--allow-miss] [--check]
+// gmaw-codegen --design D.json [--firmware DIR] [--machine MC.json] [--allow-miss] [--check]
 //
 // Writes DIR/generated/gain_table.hpp from the design (DIR: the firmware
 // template of this source tree). Exit status: 0 written, unchanged or (with
@@ -27,6 +27,10 @@ inline void AddCodegenOptions(CLI::App& app, CodegenOptions& options) {
                  "firmware tree holding templates/ and generated/")
       ->check(CLI::ExistingDirectory)
       ->capture_default_str();
+  app.add_option("--machine", options.machine_path,
+                 "machine.json (gmaw-machine/1) whose board and converter the header is for "
+                 "(default: the design's machine, else the template's board)")
+      ->check(CLI::ExistingFile);
   app.add_flag("--allow-miss", options.allow_miss,
                "write the table even if the design misses its spec");
   app.add_flag("--check", options.check,
@@ -38,6 +42,11 @@ inline int CodegenExitStatus(const CodegenSummary& summary) {
 }
 
 inline int RunCodegen(const CodegenOptions& options) {
+  if (options.firmware_dir.empty()) {
+    throw InputError(
+        "give --firmware DIR: an installed gmaw-codegen does not write into its package's "
+        "firmware template; copy share/gmaw/firmware_template and give the copy");
+  }
   const CodegenSummary summary = GenerateGainTable(options);
   (summary.ok() ? std::cout : std::cerr) << "gmaw-codegen: " << summary.message << "\n";
   return CodegenExitStatus(summary);

@@ -1,5 +1,5 @@
 #pragma once
-// gmaw-design --model M.json --spec S.json -o D.json [--report R.html] [--allow-miss]
+// gmaw-design --model M.json --spec S.json [--machine MC.json] -o D.json [--report R.html] [--allow-miss]
 // gmaw-design --model M.json --spec S.json --evaluate G.json [--json] [--report R.html]
 //
 // Designs the switched PID (one per phase) by root locus, verifies it in
@@ -35,6 +35,10 @@ inline void AddDesignOptions(CLI::App& app, DesignToolOptions& options) {
       ->check(CLI::ExistingFile);
   app.add_option("--spec", c.spec_path, "spec.json (gmaw-spec/1)")
       ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--machine", c.machine_path,
+                 "machine.json (gmaw-machine/1): the spec's control rate and E_W limits and the "
+                 "model's L and R_L must be the machine's; recorded in design.json for codegen")
       ->check(CLI::ExistingFile);
   auto* output = app.add_option("-o,--output", c.output_path, "design.json to write");
   auto* evaluate =

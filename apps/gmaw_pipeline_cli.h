@@ -1,5 +1,5 @@
 #pragma once
-// gmaw-pipeline [LOG... --known L_H=1.8e-4,RL_ohm=0.016] [--spec S.json]
+// gmaw-pipeline [LOG... (--known L_H=1.8e-4,RL_ohm=0.016 | --machine MC.json)] [--spec S.json]
 //               [--firmware DIR] [-o OUT] [--allow-miss] [--quiet]
 //
 // The main job: identify, design, generate the gain table, rebuild the
@@ -36,6 +36,11 @@ inline void AddPipelineOptions(CLI::App& app, PipelineCommandOptions& options) {
                  "the source's L and R_L (with its cable), e.g. L_H=1.8e-4,RL_ohm=0.016: "
                  "required with your own logs (the sample log's are its model's)");
   app.add_option("--spec", options.pipeline.spec_path, "spec.json (default: data/spec-paper.json)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--machine", options.pipeline.machine_path,
+                 "machine.json (gmaw-machine/1): the source's L and R_L, the converter, rates, "
+                 "ADC scaling and trip, checked against the spec before any step (default with "
+                 "the sample log: data/machine-paper.json)")
       ->check(CLI::ExistingFile);
   app.add_option("--firmware", options.pipeline.firmware_dir,
                  "firmware tree to write the gain table into and build (default: this source "

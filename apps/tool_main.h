@@ -19,6 +19,20 @@
 
 namespace gmaw {
 
+// --example-NAME: prints a document to start from (its description says
+// what each key means) and exits 0, whatever else the command line lacks.
+inline void AddExampleFlag(CLI::App& app, const std::string& flag, const std::string& what,
+                           std::string (*example)()) {
+  app.add_flag_callback(
+         flag,
+         [example] {
+           std::cout << example();
+           throw CLI::Success();
+         },
+         "print an example " + what + " and exit")
+      ->trigger_on_parse();
+}
+
 // Parses argv into `app` and runs `body`, which returns the exit status.
 // Messages go to stderr prefixed with the tool's name.
 inline int RunTool(CLI::App& app, int argc, char** argv,

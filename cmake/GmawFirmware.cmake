@@ -28,15 +28,6 @@ endif()
 set(GMAW_FW_SOURCE_DIR ${PROJECT_SOURCE_DIR}/firmware_template)
 set(GMAW_FW_BINARY_DIR ${PROJECT_BINARY_DIR}/firmware)
 
-# Board parameters given to the host build are passed on (GMAW_FW_*).
-set(gmaw_fw_board_args "")
-foreach(parameter I_W_A_PER_COUNT I_W_OFFSET_COUNTS U_ARC_V_PER_COUNT U_ARC_OFFSET_COUNTS
-                  OVERCURRENT_TRIP_A FULL_DUTY_E_W_V)
-  if(DEFINED GMAW_FW_${parameter})
-    list(APPEND gmaw_fw_board_args -DGMAW_FW_${parameter}=${GMAW_FW_${parameter}})
-  endif()
-endforeach()
-
 ExternalProject_Add(gmaw_firmware
   SOURCE_DIR ${GMAW_FW_SOURCE_DIR}
   BINARY_DIR ${GMAW_FW_BINARY_DIR}
@@ -44,7 +35,6 @@ ExternalProject_Add(gmaw_firmware
     -DCMAKE_TOOLCHAIN_FILE=${GMAW_FW_SOURCE_DIR}/cmake/arm-none-eabi.cmake
     -DCMAKE_BUILD_TYPE=Release
     -DGMAW_WERROR=${GMAW_WERROR}
-    ${gmaw_fw_board_args}
   BUILD_ALWAYS ON
   INSTALL_COMMAND ""
   BUILD_BYPRODUCTS

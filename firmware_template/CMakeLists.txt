@@ -29,14 +29,8 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2 -g")
 
 option(GMAW_WERROR "Treat warnings in the firmware as errors" OFF)
 
-# The board: ADC scaling and limits (src/board.hpp).
-set(GMAW_FW_I_W_A_PER_COUNT 0.15 CACHE STRING "weld current per ADC count, A (12 bits: 614 A full scale)")
-set(GMAW_FW_I_W_OFFSET_COUNTS 0 CACHE STRING "ADC counts at zero weld current")
-set(GMAW_FW_U_ARC_V_PER_COUNT 0.02 CACHE STRING "joint voltage per ADC count, V (12 bits: 82 V full scale)")
-set(GMAW_FW_U_ARC_OFFSET_COUNTS 0 CACHE STRING "ADC counts at zero joint voltage")
-set(GMAW_FW_OVERCURRENT_TRIP_A 550 CACHE STRING "measured weld current that forces the safe state, A")
-set(GMAW_FW_FULL_DUTY_E_W_V 200 CACHE STRING "source voltage E_W at 100 % duty, V")
-configure_file(board/board_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/board/board_config.hpp @ONLY)
+# The board (ADC scaling, trip) and the converter come from the machine
+# file through gmaw-codegen, in generated/gain_table.hpp (src/board_config.hpp).
 
 set(GMAW_FW_LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/linker/stm32f407vet6.ld)
 
@@ -61,8 +55,7 @@ target_link_options(gmaw_fw_common INTERFACE ${GMAW_FW_CPU_FLAGS} -nostartfiles
 target_include_directories(gmaw_fw_common INTERFACE
   ${CMAKE_CURRENT_SOURCE_DIR}/src
   ${CMAKE_CURRENT_SOURCE_DIR}/controller/include
-  ${CMAKE_CURRENT_SOURCE_DIR}
-  ${CMAKE_CURRENT_BINARY_DIR}/board)
+  ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gmaw_fw_common INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${GMAW_WERROR}>:-Werror>)
 target_link_options(gmaw_fw_common INTERFACE -T${GMAW_FW_LINKER_SCRIPT})
 

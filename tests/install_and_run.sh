@@ -47,4 +47,15 @@ status=0
 gmaw-pipeline --quiet -o out-no-known "$share/data/openloop-paper.csv" 2>no-known.txt || status=$?
 [[ $status -eq 2 ]] || fail "a log without --known gave exit $status, not 2"
 grep -q -- "--known" no-known.txt || fail "the refusal does not say to give --known"
+# An installed codegen has no firmware tree of its own to write into.
+status=0
+gmaw-codegen --design out/design.json 2>codegen-no-firmware.txt || status=$?
+[[ $status -eq 2 ]] || fail "an installed gmaw-codegen without --firmware gave exit $status, not 2"
+grep -q -- "--firmware" codegen-no-firmware.txt || fail "the refusal does not say to give --firmware"
+cmp -s "$share/firmware_template/generated/gain_table.hpp" "$installed_header_before" ||
+  fail "gmaw-codegen wrote into the installed firmware template"
+gmaw-codegen --design out/design.json --firmware out/firmware >/dev/null ||
+  fail "the installed gmaw-codegen refused the pipeline's own design and firmware copy"
+gmaw-design --example-machine >example-machine.json || fail "--example-machine failed"
+grep -q '"schema": "gmaw-machine/1"' example-machine.json || fail "--example-machine printed no machine"
 echo "installed into $prefix; the pipeline ran on $share/data/openloop-paper.csv"

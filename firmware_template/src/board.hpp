@@ -1,9 +1,10 @@
 #pragma once
 // The facts of the power source's board that the design does not know:
 // how the ADC's counts map to amperes and volts, where the current trips,
-// and the source voltage at full duty. The values come from the firmware's
-// CMake cache (board_config.hpp, configured from board/board_config.hpp.in)
-// so that one template serves boards with other sensors.
+// and the source voltage at full duty. They are the machine file's
+// (machine.json), written by gmaw-codegen into generated/gain_table.hpp
+// (board_config.hpp), so that one template serves boards with other
+// sensors.
 //
 //   i_W   = (counts_I - i_w_offset_counts)   i_w_A_per_count
 //   U_arc = (counts_U - u_arc_offset_counts) u_arc_V_per_count

@@ -1,6 +1,7 @@
 // The welding power source's current-control firmware for the STM32F407:
 // the switched PID of the paper, with the gains gmaw-codegen wrote into
-// generated/gain_table.hpp, run once per PWM period in the ADC's
+// generated/gain_table.hpp, run once per control period (one or more PWM
+// periods, as the machine's gain table says) in the ADC's
 // conversion-complete interrupt.
 //
 //   TIM1 update (middle of the ON pulse) -> ADC1+ADC2 sample I_W, U_arc
@@ -21,13 +22,12 @@
 namespace gmaw::fw {
 namespace {
 
-constexpr std::uint32_t kControlRate_Hz = gain_table::kControlRate_Hz;
-static_assert(PwmRateIsExact(kControlRate_Hz),
-              "the control rate must divide TIM1's 168 MHz into a whole centre-aligned period");
-static_assert(gain_table::kDutyMax <= kHardwareMaxDuty,
-              "the design's E_W limit needs more than the converter's 50 % duty");
-static_assert(gain_table::kFullDutyE_W_V == kBoard.full_duty_e_w_V,
-              "the gain table was generated for another source voltage at full duty");
+constexpr std::uint32_t kPwmRate_Hz = gain_table::kPwmRate_Hz;
+static_assert(PwmRateIsExact(kPwmRate_Hz),
+              "the PWM rate must divide TIM1's 168 MHz into a whole centre-aligned period");
+static_assert(gain_table::kDutyMax <= kHardwareMaxDuty &&
+                  gain_table::kConverterDutyMax <= kHardwareMaxDuty,
+              "the design or the machine needs more than the forward converter's 50 % duty");
 
 ControlPath control_path;
 volatile std::uint32_t control_periods = 0;
@@ -52,10 +52,10 @@ extern "C" void gmaw_main() {
   Rcc().CSR = Rcc().CSR | rcc::kCsrRemoveFlags;
   if (watchdog_reset || !StartClocks168MHz()) EnterSafeState();
 
-  control_path.Init(gain_table::kControllerConfig, kBoard, PwmHalfPeriodCounts(kControlRate_Hz),
+  control_path.Init(gain_table::kControllerConfig, kBoard, PwmHalfPeriodCounts(kPwmRate_Hz),
                     gain_table::kDutyMax);
   StartCurrentSensing();
-  StartPwm(PwmHalfPeriodCounts(kControlRate_Hz));
+  StartPwm(PwmHalfPeriodCounts(kPwmRate_Hz), gain_table::kPwmPeriodsPerControlStep);
   StartWatchdog();
 
   std::uint32_t refreshed_at = control_periods;

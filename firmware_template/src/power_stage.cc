@@ -8,7 +8,7 @@ constexpr std::uint32_t kAlternateTim1 = 1;  // AF1 (datasheet DS8626 table 9)
 constexpr std::uint32_t kCentreAlignedMode1 = 0x1u << 5;  // CR1 CMS[6:5]
 }  // namespace
 
-void StartPwm(std::uint32_t half_period_counts) {
+void StartPwm(std::uint32_t half_period_counts, std::uint32_t periods_per_step) {
   Rcc().AHB1ENR = Rcc().AHB1ENR | rcc::kAhb1GpioA;
   Rcc().APB2ENR = Rcc().APB2ENR | rcc::kApb2Tim1;
   DataSyncBarrier();  // the clock must be on before the first register write
@@ -25,7 +25,7 @@ void StartPwm(std::uint32_t half_period_counts) {
   tim.CR2 = tim::kCr2MasterModeUpdate;
   tim.PSC = 0;
   tim.ARR = half_period_counts;
-  tim.RCR = 1;
+  tim.RCR = RepetitionCount(periods_per_step);
   tim.CCMR1 = tim::kCcmr1Oc1Pwm1 | tim::kCcmr1Oc1Preload;
   tim.CCR1 = 0;
   tim.CCER = tim::kCcerCc1Enable;

@@ -19,24 +19,33 @@
 namespace gmaw::fw {
 
 // The forward converter's transformer must reset every period: its duty
-// never exceeds one half, whatever the design asks for.
+// never exceeds one half, whatever the design or the machine file asks
+// for (a machine.json with a higher duty limit is another power stage).
 inline constexpr float kHardwareMaxDuty = 0.5f;
 
 inline constexpr unsigned kPwmPin = 8;  // PA8 = TIM1_CH1
 
-// TIM1's ARR for a control rate (one PWM period per control period).
-constexpr std::uint32_t PwmHalfPeriodCounts(std::uint32_t control_rate_Hz) {
-  return kTim1ClockFrequency_Hz / (2 * control_rate_Hz);
+// TIM1's ARR for a PWM rate.
+constexpr std::uint32_t PwmHalfPeriodCounts(std::uint32_t pwm_rate_Hz) {
+  return kTim1ClockFrequency_Hz / (2 * pwm_rate_Hz);
 }
-constexpr bool PwmRateIsExact(std::uint32_t control_rate_Hz) {
-  return control_rate_Hz > 0 && kTim1ClockFrequency_Hz % (2 * control_rate_Hz) == 0 &&
-         PwmHalfPeriodCounts(control_rate_Hz) >= 2 &&
-         PwmHalfPeriodCounts(control_rate_Hz) <= 0xFFFF;
+constexpr bool PwmRateIsExact(std::uint32_t pwm_rate_Hz) {
+  return pwm_rate_Hz > 0 && kTim1ClockFrequency_Hz % (2 * pwm_rate_Hz) == 0 &&
+         PwmHalfPeriodCounts(pwm_rate_Hz) >= 2 &&
+         PwmHalfPeriodCounts(pwm_rate_Hz) <= 0xFFFF;
+}
+// TIM1's repetition counter for one update event (the ADC's trigger, so
+// one control step) every `periods_per_step` PWM periods: centre-aligned,
+// the counter under- and overflows once each per period, and an update
+// is generated when RCR + 1 of them have passed (RM0090 17.3.3).
+constexpr std::uint32_t RepetitionCount(std::uint32_t periods_per_step) {
+  return 2 * periods_per_step - 1;
 }
 
-// Clocks TIM1 and PA8, configures the PWM at duty 0 with TRGO on update,
-// enables the output (MOE) and starts the counter.
-void StartPwm(std::uint32_t half_period_counts);
+// Clocks TIM1 and PA8, configures the PWM at duty 0 with TRGO on update
+// every `periods_per_step` periods, enables the output (MOE) and starts
+// the counter.
+void StartPwm(std::uint32_t half_period_counts, std::uint32_t periods_per_step);
 
 // The duty for the next period (CCR1, preloaded).
 void SetPwmCompare(std::uint32_t compare);

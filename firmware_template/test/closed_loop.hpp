@@ -50,7 +50,7 @@ inline constexpr std::uint32_t kSamples = kCycles * (kArcSamples + kShortCircuit
 // Each cycle has one short-circuit onset and one re-ignition.
 inline constexpr std::uint32_t kPlantPhaseChanges = 2 * kCycles;
 
-inline constexpr std::uint32_t kHalfPeriodCounts = PwmHalfPeriodCounts(gain_table::kControlRate_Hz);
+inline constexpr std::uint32_t kHalfPeriodCounts = PwmHalfPeriodCounts(gain_table::kPwmRate_Hz);
 
 namespace plant {
 

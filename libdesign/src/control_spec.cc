@@ -265,4 +265,30 @@ nlohmann::ordered_json ControlSpecToJson(const ControlSpec& spec) {
   return json;
 }
 
+std::string ExampleControlSpecJson() {
+  // The paper's targets, as data/spec-paper.json holds them; the phase
+  // detector's gradient thresholds are left to their defaults.
+  nlohmann::ordered_json example;
+  example["schema"] = "gmaw-spec/1";
+  example["description"] =
+      "gmaw-spec/1, what the current controller must do (docs/INTERFACES.md). "
+      "control_rate_Hz: the firmware's control rate (the machine's). computation_delay_samples: "
+      "samples between the ADC and the new duty. e_w_limits_V: the E_W the converter may "
+      "give. Per phase: settling_time_s within settling_band (a fraction of the step) after "
+      "a switch, the current's ramp_A_per_s to track (positive in the short circuit, negative "
+      "in the arc), the arc's floor_current_A. switching: the phase detector's joint-voltage "
+      "threshold (gradient_filter_time_s and the gradient thresholds may be given too).";
+  example["control_rate_Hz"] = 100000;
+  example["computation_delay_samples"] = 1;
+  example["e_w_limits_V"] = {0, 100};
+  example["short_circuit"] = {
+      {"settling_time_s", 125e-6}, {"settling_band", 0.05}, {"ramp_A_per_s", 60000}};
+  example["arc"] = {{"settling_time_s", 500e-6},
+                    {"settling_band", 0.05},
+                    {"ramp_A_per_s", -20000},
+                    {"floor_current_A", 130}};
+  example["switching"] = {{"u_arc_threshold_V", 14.4}};
+  return example.dump(2) + "\n";
+}
+
 }  // namespace gmaw

@@ -1,5 +1,7 @@
 #include "gmaw/design/design_command.h"
 
+#include <cmath>
+#include <cstdio>
 #include <ostream>
 
 #include "gmaw/design/control_spec.h"
@@ -11,6 +13,29 @@
 #include "gmaw/core/output_manifest.h"
 
 namespace gmaw {
+
+void CheckDesignInputsAgainstMachine(const MachineDescription& machine,
+                                     const std::string& machine_path,
+                                     const CircuitModel& model, const std::string& model_path,
+                                     const ControlSpec& spec, const std::string& spec_path) {
+  const std::string contradiction = MachineContradiction(
+      machine, spec.control_rate_Hz, spec.e_w_min_V, spec.e_w_max_V);
+  if (!contradiction.empty()) {
+    throw InputError(spec_path + " and " + machine_path + ": " + contradiction);
+  }
+  const auto differs = [](double a, double b) { return std::fabs(a - b) > 1e-9 * std::fabs(b); };
+  if (differs(model.known.L_H, machine.source.L_H) ||
+      differs(model.known.RL_ohm, machine.source.RL_ohm)) {
+    char message[300];
+    std::snprintf(message, sizeof message,
+                  ": the model's known L_H = %g H, RL_ohm = %g ohm are not the machine's "
+                  "source L_H = %g H, RL_ohm = %g ohm: identify with the machine's values "
+                  "(gmaw-ident --known, or the pipeline's --machine)",
+                  model.known.L_H, model.known.RL_ohm, machine.source.L_H,
+                  machine.source.RL_ohm);
+    throw InputError(model_path + " and " + machine_path + message);
+  }
+}
 
 void DesignCommandOptions::Validate() const {
   if (evaluating() == !output_path.empty()) {
@@ -29,6 +54,7 @@ DesignCommandResult RunDesignCommand(const DesignCommandOptions& options,
   // The outputs are checked before any work: none may be an input.
   std::vector<std::string> inputs = {options.model_path, options.spec_path};
   if (options.evaluating()) inputs.push_back(options.evaluate_path);
+  if (!options.machine_path.empty()) inputs.push_back(options.machine_path);
   OutputFiles outputs(inputs);
   if (!options.evaluating()) outputs.Declare(options.output_path);
   if (!options.report_path.empty()) outputs.Declare(options.report_path);
@@ -40,6 +66,13 @@ DesignCommandResult RunDesignCommand(const DesignCommandOptions& options,
   if (options.evaluating()) CheckAgainstOutputManifest(options.evaluate_path);
   const CircuitModel model = ReadCircuitModel(options.model_path);
   const ControlSpec spec = ReadControlSpec(options.spec_path);
+  if (!options.machine_path.empty()) {
+    sources.machine = ReadMachineDescription(options.machine_path);
+    sources.machine_path = options.machine_path;
+    sources.machine_sha256 = Sha256OfFile(options.machine_path);
+    CheckDesignInputsAgainstMachine(*sources.machine, options.machine_path, model,
+                                    options.model_path, spec, options.spec_path);
+  }
   sources.model_path =
       options.recorded_model_path.empty() ? options.model_path : options.recorded_model_path;
   sources.model_sha256 = Sha256OfFile(options.model_path);

@@ -93,6 +93,11 @@ Json Header(const char* schema, const ControllerDesign& design,
   j["spec"]["path"] = sources.spec_path;
   j["spec"]["sha256"] = sources.spec_sha256;
   j["spec"]["values"] = ControlSpecToJson(design.spec);
+  if (sources.machine) {
+    j["machine"]["path"] = sources.machine_path;
+    j["machine"]["sha256"] = sources.machine_sha256;
+    j["machine"]["values"] = Json::parse(MachineDescriptionJson(*sources.machine));
+  }
   return j;
 }
 
@@ -188,7 +193,7 @@ void WriteDesignFile(const std::string& path, const ControllerDesign& design,
 }
 
 void RejectUnknownDesignKeys(const JsonNode& root) {
-  RejectUnknownKeys(root, {"schema", "generator", "description", "model", "spec",
+  RejectUnknownKeys(root, {"schema", "generator", "description", "model", "spec", "machine",
                            "short_circuit", "arc", "controller", "closed_loop", "robustness",
                            "meets_spec", "message"});
   if (const auto model = root.Find("model")) {
@@ -196,6 +201,9 @@ void RejectUnknownDesignKeys(const JsonNode& root) {
   }
   if (const auto spec = root.Find("spec")) {
     RejectUnknownKeys(*spec, {"path", "sha256", "values"});
+  }
+  if (const auto machine = root.Find("machine")) {
+    RejectUnknownKeys(*machine, {"path", "sha256", "values"});
   }
   for (const char* phase : {"short_circuit", "arc"}) {
     if (const auto node = root.Find(phase)) {

@@ -62,7 +62,7 @@ std::string ErrorReading(const std::string& path) {
 
 TEST(GainTableValues, WritesEveryCoefficientAsALiteralOfExactlyTheDesignsFloat) {
   const GainTableSource source = ReadGainTableSource(kFixture);
-  const TemplateValues values = GainTableValues(source, PowerStage{}, "gmaw-codegen test");
+  const TemplateValues values = GainTableValues(source, TemplateMachine(), "gmaw-codegen test");
   const ControllerConfig& c = source.controller;
   const std::pair<const char*, float> fields[] = {
       {"sample_time_s", c.sample_time_s},
@@ -98,7 +98,7 @@ TEST(GainTableValues, GivesTheE_WLimitsAsDutyAtTheFullDutyVoltage) {
   GainTableSource source = ReadGainTableSource(kFixture);
   source.controller.e_w_min_V = 10.0f;
   source.controller.e_w_max_V = 90.0f;
-  const TemplateValues values = GainTableValues(source, PowerStage{.full_duty_e_w_V = 200.0}, "t");
+  const TemplateValues values = GainTableValues(source, TemplateMachine(), "t");
   EXPECT_EQ(LiteralValue(values.at("duty_min")), 0.05f);
   EXPECT_EQ(LiteralValue(values.at("duty_max")), 0.45f);
   EXPECT_EQ(LiteralValue(values.at("full_duty_e_w_V")), 200.0f);
@@ -129,21 +129,33 @@ TEST(GainTableSource, RefusesADocumentOfAnotherSchema) {
 }
 
 TEST(GainTableRefusal, AcceptsLimitsWithinTheConvertersHalfDuty) {
-  EXPECT_EQ(GainTableRefusal(ReadGainTableSource(kFixture), PowerStage{}), "");
+  EXPECT_EQ(GainTableRefusal(ReadGainTableSource(kFixture), TemplateMachine()), "");
 }
 
 TEST(GainTableRefusal, RefusesLimitsThatNeedMoreThanHalfDuty) {
   GainTableSource source = ReadGainTableSource(kFixture);
   source.controller.e_w_max_V = 120.0f;
-  EXPECT_THAT(GainTableRefusal(source, PowerStage{}), HasSubstr("0.6"));
+  EXPECT_THAT(GainTableRefusal(source, TemplateMachine()), HasSubstr("0.6"));
+}
+
+TEST(GainTableRefusal, RefusesLimitsOutsideTheMachinesOwnDutyLimits) {
+  GainTableSource source = ReadGainTableSource(kFixture);
+  MachineDescription machine = TemplateMachine();
+  machine.duty_min = 0.1;  // the converter cannot go below 20 V
+  EXPECT_THAT(GainTableRefusal(source, machine), HasSubstr("[0.1, 0.5]"));
+}
+
+TEST(GainTableRefusal, RefusesADesignForAnotherControlRateThanTheMachines) {
+  const GainTableSource source = ReadGainTableSource(kFixture);
+  EXPECT_THAT(GainTableRefusal(source, TemplateMachine(50e3)), HasSubstr("not the machine's"));
 }
 
 TEST(GainTableRefusal, RefusesARateThatIsNotAWholePwmPeriodOfTheTimer) {
   GainTableSource source = ReadGainTableSource(kFixture);
   source.controller.control_rate_Hz = 99'999;
-  EXPECT_THAT(GainTableRefusal(source, PowerStage{}), HasSubstr("99999 Hz"));
+  EXPECT_THAT(GainTableRefusal(source, TemplateMachine(99'999)), HasSubstr("99999 Hz"));
   source.controller.control_rate_Hz = 1'000;  // ARR 84000: beyond 16 bits
-  EXPECT_THAT(GainTableRefusal(source, PowerStage{}), HasSubstr("1000 Hz"));
+  EXPECT_THAT(GainTableRefusal(source, TemplateMachine(1'000)), HasSubstr("1000 Hz"));
 }
 
 // The golden header, compiled: its static_asserts passed, and its table

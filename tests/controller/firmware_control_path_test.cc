@@ -42,6 +42,15 @@ TEST(PwmTiming, GivesOneCentreAlignedPeriodPerControlPeriodOfTheTimer) {
   EXPECT_FALSE(PwmRateIsExact(1'000));  // ARR beyond 16 bits
 }
 
+TEST(PwmTiming, UpdatesOncePerControlStepOfAnyNumberOfPwmPeriods) {
+  // Centre-aligned, TIM1 counts one underflow and one overflow per period;
+  // an update (the ADC's trigger) comes after RCR + 1 of them.
+  for (std::uint32_t periods = 1; periods <= 16; ++periods) {
+    EXPECT_EQ((RepetitionCount(periods) + 1) / 2, periods);
+    EXPECT_EQ(RepetitionCount(periods) % 2, 1u) << "an update at the same end of the period";
+  }
+}
+
 TEST(ControlPath, FeedsTheControllerTheBoardsAmperesAndVolts) {
   ControlPath path = MakePath();
   controller::SwitchedCurrentController reference;

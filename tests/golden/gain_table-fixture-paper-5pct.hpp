@@ -16,6 +16,13 @@
 //   short circuit: Kp 4.25 V/A, ramp 0.6 A per sample
 //   arc:           Kp 1.55 V/A, ramp -0.2 A per sample, floor 130 A
 //   switching at U_arc = 14.4 V
+//
+// The machine: Intellimig 500 with the firmware template's board
+//   machine sha256 none (the template's board)
+//   PWM 100000 Hz, 1 period(s) per control step;
+//   converter duty in [0, 0.5]
+//   i_W = (counts - 0) x 0.15 A, U_arc = (counts - 0) x 0.02 V
+//   overcurrent trip at 550 A
 
 #include <cstdint>
 
@@ -37,6 +44,20 @@ inline constexpr float kSampleTime_s = 0x1.4f8b58p-17f;
 inline constexpr float kFullDutyE_W_V = 0x1.9p+7f;
 inline constexpr float kDutyMin = 0x0p+0f;
 inline constexpr float kDutyMax = 0x1p-1f;
+
+// The machine (machine.json): the converter's duty range, the PWM periods
+// per control step (TIM1's repetition counter), the board's ADC scaling
+// (physical value = (counts - offset) x per count) and its trip.
+inline constexpr char kMachineName[] = "Intellimig 500 with the firmware template's board";
+inline constexpr std::uint32_t kPwmRate_Hz = 100000;
+inline constexpr std::uint32_t kPwmPeriodsPerControlStep = 1;
+inline constexpr float kConverterDutyMin = 0x0p+0f;
+inline constexpr float kConverterDutyMax = 0x1p-1f;
+inline constexpr float kCurrentA_per_count = 0x1.333334p-3f;
+inline constexpr float kCurrentOffset_counts = 0x0p+0f;
+inline constexpr float kVoltageV_per_count = 0x1.47ae14p-6f;
+inline constexpr float kVoltageOffset_counts = 0x0p+0f;
+inline constexpr float kOvercurrentTrip_A = 0x1.13p+9f;
 
 inline constexpr controller::ControllerConfig kControllerConfig = {
     .control_rate_Hz = kControlRate_Hz,
@@ -67,6 +88,10 @@ static_assert(controller::ControllerConfigIsValid(kControllerConfig),
 static_assert(controller::IsFinite(kDutyMin) && controller::IsFinite(kDutyMax) &&
                   0.0f <= kDutyMin && kDutyMin < kDutyMax && kDutyMax <= 1.0f,
               "gain table: duty limits out of order");
+static_assert(kConverterDutyMin <= kDutyMin && kDutyMax <= kConverterDutyMax,
+              "gain table: the design's E_W limits need a duty the machine's converter cannot give");
+static_assert(kPwmPeriodsPerControlStep >= 1 && kPwmRate_Hz == kPwmPeriodsPerControlStep * kControlRate_Hz,
+              "gain table: the PWM rate is not the control rate times the PWM periods per step");
 // The duty limits are the E_W limits over kFullDutyE_W_V, each rounded
 // once to float: they agree to float rounding (a few 1e-8, bounded here
 // at 1e-6 of full scale) unless someone edited one of them by hand.

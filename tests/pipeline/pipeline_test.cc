@@ -1,6 +1,8 @@
 #include "gmaw/pipeline/pipeline.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -166,6 +168,61 @@ TEST(PipelineFailures, AnOutputFolderThatIsAFileIsBadInputBeforeAnyWork) {
   earlier.ExpectUntouched();
 }
 
+// A machine file with one value changed.
+fs::path MachineWith(const fs::path& dir, const std::string& pointer, const nlohmann::json& value) {
+  nlohmann::json machine =
+      nlohmann::json::parse(ReadFile((kSourceDir / "data" / "machine-paper.json").string()));
+  machine[nlohmann::json::json_pointer(pointer)] = value;
+  const fs::path path = dir / "machine.json";
+  WriteText(path, machine.dump(2));
+  return path;
+}
+
+TEST(PipelineMachine, ASpecTheConverterCannotGiveIsBadInputBeforeAnyStep) {
+  ScratchDir scratch;
+  const EarlierRun earlier(scratch.path());
+  nlohmann::json spec =
+      nlohmann::json::parse(ReadFile((kSourceDir / "data" / "spec-paper.json").string()));
+  spec["e_w_limits_V"] = {0, 150};
+  WriteText(scratch.path() / "spec.json", spec.dump());
+  PipelineOptions options = earlier.Options((kSourceDir / "data" / "openloop-paper.csv").string());
+  options.spec_path = (scratch.path() / "spec.json").string();
+  options.machine_path = (kSourceDir / "data" / "machine-paper.json").string();
+  std::ostringstream progress;
+  try {
+    RunPipeline(options, progress);
+    ADD_FAILURE() << "a spec needing 75 % duty of a half-duty converter was accepted";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), ::testing::HasSubstr("[0, 150] V"));
+    EXPECT_THAT(error.what(), ::testing::HasSubstr("machine-paper.json"));
+  }
+  EXPECT_EQ(progress.str(), "") << "no step ran";
+  earlier.ExpectUntouched();
+}
+
+TEST(PipelineMachine, KnownValuesThatContradictTheMachineAreBadInputBeforeAnyStep) {
+  ScratchDir scratch;
+  const EarlierRun earlier(scratch.path());
+  PipelineOptions options = earlier.Options((kSourceDir / "data" / "openloop-paper.csv").string());
+  options.machine_path = MachineWith(scratch.path(), "/source/L_H", 1.2e-4).string();
+  std::ostringstream progress;
+  EXPECT_THROW(RunPipeline(options, progress), InputError);
+  EXPECT_EQ(progress.str(), "");
+  earlier.ExpectUntouched();
+}
+
+TEST(PipelineMachine, GivesTheSourcesLAndRLWhenNoKnownValuesAre) {
+  ScratchDir scratch;
+  PipelineOptions options;
+  options.log_paths = {(kSourceDir / "data" / "openloop-paper.csv").string()};
+  options.machine_path = MachineWith(scratch.path(), "/source/RL_ohm", 0.02).string();
+  options.output_dir = (scratch.path() / "out").string();
+  options.ApplyDefaults();
+  ASSERT_TRUE(options.known.has_value());
+  EXPECT_EQ(options.known->RL_ohm, 0.02);
+  EXPECT_EQ(options.known->L_H, 1.8e-4);
+}
+
 TEST(PipelineFailures, ALogNamedLikeOneOfItsOutputsIsRefusedBeforeAnyWork) {
   ScratchDir scratch;
   const EarlierRun earlier(scratch.path());
@@ -310,6 +367,16 @@ TEST(PipelineOnTheSampleLog, TracksTheSpecifiedRampsInTheSwitchedClosedLoop) {
   EXPECT_GT(closed.At("cycles").Integer(), 10);
 }
 
+TEST(PipelineOnTheSampleLog, DesignsAndBuildsForTheSamplesMachine) {
+  const JsonDocument design = JsonDocument::Load((kOut / "design.json").string());
+  EXPECT_EQ(design.root().At("machine").At("sha256").String(),
+            Sha256OfFile((kSourceDir / "data" / "machine-paper.json").string()));
+  const std::string header = ReadFile((kOut / "gain_table.hpp").string());
+  EXPECT_NE(header.find("kMachineName[] = \"Intellimig 500"), std::string::npos);
+  EXPECT_NE(header.find("machine sha256 " + design.root().At("machine").At("sha256").String()),
+            std::string::npos);
+}
+
 TEST(PipelineOnTheSampleLog, ReportsEveryStepWithItsFigures) {
   const std::string report = ReadFile((kOut / "report.html").string());
   std::size_t figures = 0;
@@ -320,7 +387,7 @@ TEST(PipelineOnTheSampleLog, ReportsEveryStepWithItsFigures) {
   // Measured vs model (2), residuals, root loci and responses per phase,
   // closed-loop traces, robustness: at least eight.
   EXPECT_GE(figures, 8u);
-  for (const char* section : {"The weld logs", "The identified model", "Id_results",
+  for (const char* section : {"The machine", "The weld logs", "The identified model", "Id_results",
                               "The controller design", "Weld performance", "The firmware"}) {
     EXPECT_NE(report.find(section), std::string::npos) << section;
   }

@@ -42,8 +42,8 @@ void PutPhase(TemplateValues& values, const std::string& prefix,
   PutFloat(values, prefix + "_ramp_A_per_sample", phase.ramp_A_per_sample);
 }
 
-float Duty(double e_w_V, const PowerStage& stage) {
-  return static_cast<float>(e_w_V / stage.full_duty_e_w_V);
+float Duty(double e_w_V, const MachineDescription& machine) {
+  return static_cast<float>(e_w_V / machine.full_duty_e_w_V);
 }
 
 }  // namespace
@@ -78,33 +78,47 @@ GainTableSource ReadGainTableSource(const std::string& design_path) {
   source.design_sha256 = document.sha256();
   source.model_sha256 = Sha256At(root, "model");
   source.spec_sha256 = Sha256At(root, "spec");
+  if (const auto machine = root.Find("machine")) {
+    source.machine = ReadMachineDescription(machine->At("values"));
+    source.machine_sha256 = Sha256At(root, "machine");
+  }
   return source;
 }
 
-std::string GainTableRefusal(const GainTableSource& source, const PowerStage& stage) {
+std::string GainTableRefusal(const GainTableSource& source, const MachineDescription& machine) {
   const std::uint32_t rate_Hz = source.controller.control_rate_Hz;
-  const std::uint64_t period_clocks = 2ull * rate_Hz;
-  if (rate_Hz == 0 || stage.pwm_timer_clock_Hz % period_clocks != 0 ||
-      stage.pwm_timer_clock_Hz / period_clocks > 0xFFFF) {
-    return "a control rate of " + std::to_string(rate_Hz) +
-           " Hz is not a whole centre-aligned PWM period of the " +
-           std::to_string(stage.pwm_timer_clock_Hz) + " Hz timer with a 16-bit ARR";
+  if (static_cast<double>(rate_Hz) != machine.control_rate_Hz) {
+    return "the design's control rate of " + std::to_string(rate_Hz) +
+           " Hz is not the machine's " + Decimal(machine.control_rate_Hz) + " Hz (" +
+           machine.name + ")";
   }
-  const double duty_min = source.controller.e_w_min_V / stage.full_duty_e_w_V;
-  const double duty_max = source.controller.e_w_max_V / stage.full_duty_e_w_V;
-  if (duty_min >= 0.0 && duty_max <= stage.max_duty) return {};
-  char message[200];
+  const std::uint64_t pwm_Hz = static_cast<std::uint64_t>(machine.pwm_rate_Hz);
+  const std::uint64_t period_clocks = 2ull * pwm_Hz;
+  if (pwm_Hz == 0 || static_cast<double>(pwm_Hz) != machine.pwm_rate_Hz ||
+      machine.pwm_timer_clock_Hz % period_clocks != 0 ||
+      machine.pwm_timer_clock_Hz / period_clocks > 0xFFFF ||
+      machine.pwm_timer_clock_Hz / period_clocks < 2) {
+    return "a PWM rate of " + Decimal(machine.pwm_rate_Hz) +
+           " Hz is not a whole centre-aligned PWM period of the " +
+           std::to_string(machine.pwm_timer_clock_Hz) + " Hz timer with a 16-bit ARR";
+  }
+  const double duty_min = source.controller.e_w_min_V / machine.full_duty_e_w_V;
+  const double duty_max = source.controller.e_w_max_V / machine.full_duty_e_w_V;
+  const double slack = 1e-6;  // float rounding of the limits
+  if (duty_min >= machine.duty_min - slack && duty_max <= machine.duty_max + slack) return {};
+  char message[300];
   std::snprintf(message, sizeof message,
                 "the E_W limits [%g, %g] V need a duty in [%g, %g], outside the converter's "
-                "[0, %g] at %g V full duty",
+                "[%g, %g] at %g V full duty",
                 static_cast<double>(source.controller.e_w_min_V),
                 static_cast<double>(source.controller.e_w_max_V), duty_min, duty_max,
-                stage.max_duty, stage.full_duty_e_w_V);
+                machine.duty_min, machine.duty_max, machine.full_duty_e_w_V);
   return message;
 }
 
-TemplateValues GainTableValues(const GainTableSource& source, const PowerStage& stage,
+TemplateValues GainTableValues(const GainTableSource& source, const MachineDescription& machine,
                                const std::string& tool_version) {
+  const MachineDescription& stage = machine;
   const ControllerConfig& c = source.controller;
   TemplateValues values;
   values["tool_version"] = tool_version;
@@ -130,6 +144,18 @@ TemplateValues GainTableValues(const GainTableSource& source, const PowerStage& 
   PutFloat(values, "detector_short_circuit_gradient_A_per_s",
            c.detector.short_circuit_gradient_A_per_s);
   PutFloat(values, "detector_arc_gradient_A_per_s", c.detector.arc_gradient_A_per_s);
+  // The machine: the board's scaling and trip, the converter's limit.
+  values["machine_name"] = machine.name;
+  values["machine_sha256"] = source.machine ? source.machine_sha256 : "none (the template's board)";
+  values["pwm_rate_Hz"] = std::to_string(static_cast<std::uint64_t>(machine.pwm_rate_Hz));
+  values["pwm_periods_per_control_step"] = std::to_string(machine.pwm_periods_per_control_step());
+  PutFloat(values, "converter_duty_min", static_cast<float>(machine.duty_min));
+  PutFloat(values, "converter_duty_max", static_cast<float>(machine.duty_max));
+  PutFloat(values, "i_w_A_per_count", static_cast<float>(machine.i_w.per_count));
+  PutFloat(values, "i_w_offset_counts", static_cast<float>(machine.i_w.offset_counts));
+  PutFloat(values, "u_arc_V_per_count", static_cast<float>(machine.u_arc.per_count));
+  PutFloat(values, "u_arc_offset_counts", static_cast<float>(machine.u_arc.offset_counts));
+  PutFloat(values, "overcurrent_trip_A", static_cast<float>(machine.overcurrent_trip_A));
   return values;
 }
 

@@ -71,7 +71,21 @@ fs::path FirmwareRoot(const std::string& firmware_dir) {
 
 }  // namespace
 
-std::string DefaultFirmwareDir() { return GMAW_DEFAULT_FIRMWARE_DIR; }
+std::string DefaultFirmwareDir() {
+  // An installed tool (<prefix>/bin beside <prefix>/share/gmaw) has no
+  // tree of its own to write: its template is package data.
+  std::error_code error;
+  const fs::path executable = fs::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const fs::path share = executable.parent_path().parent_path() / "share" / "gmaw";
+    if (fs::exists(share / "firmware_template" / "templates", error) &&
+        fs::weakly_canonical(share / "firmware_template", error) !=
+            fs::weakly_canonical(GMAW_DEFAULT_FIRMWARE_DIR, error)) {
+      return {};
+    }
+  }
+  return GMAW_DEFAULT_FIRMWARE_DIR;
+}
 
 std::string GainTableHeaderPath(const std::string& firmware_dir) {
   return (fs::path(firmware_dir) / "generated" / "gain_table.hpp").string();
@@ -83,12 +97,6 @@ bool CodegenOptions::IsValid(std::string* error) const {
     reason = "no design.json given";
   } else if (firmware_dir.empty()) {
     reason = "no firmware directory given";
-  } else if (!(std::isfinite(power_stage.full_duty_e_w_V) && power_stage.full_duty_e_w_V > 0)) {
-    reason = "full-duty E_W must be positive, is " + std::to_string(power_stage.full_duty_e_w_V);
-  } else if (!(power_stage.max_duty > 0 && power_stage.max_duty <= 1)) {
-    reason = "max duty must be in (0, 1], is " + std::to_string(power_stage.max_duty);
-  } else if (power_stage.pwm_timer_clock_Hz == 0) {
-    reason = "the PWM timer's clock must be positive";
   }
   if (error != nullptr) *error = reason;
   return reason.empty();
@@ -123,8 +131,22 @@ CodegenSummary GenerateGainTable(const CodegenOptions& options) {
                       "written (--allow-miss writes it anyway)";
     return summary;
   }
-  if (const std::string refusal = GainTableRefusal(source, options.power_stage);
-      !refusal.empty()) {
+  // The machine: the design's ($.machine), or the one named here, which
+  // must then be the same; with neither, the template's board at the
+  // design's rate.
+  MachineDescription machine =
+      source.machine ? *source.machine : TemplateMachine(source.controller.control_rate_Hz);
+  if (!options.machine_path.empty()) {
+    const MachineDescription named = ReadMachineDescription(options.machine_path);
+    if (source.machine && MachineDescriptionJson(named) != MachineDescriptionJson(*source.machine)) {
+      throw InputError(options.machine_path + ": not the machine " + options.design_path +
+                       " was designed for ($.machine.values: " + source.machine->name +
+                       "); design again with --machine " + options.machine_path);
+    }
+    machine = named;
+  }
+  summary.machine_name = machine.name;
+  if (const std::string refusal = GainTableRefusal(source, machine); !refusal.empty()) {
     summary.status = CodegenStatus::kRefused;
     summary.message = options.design_path + ": " + refusal;
     return summary;
@@ -138,7 +160,7 @@ CodegenSummary GenerateGainTable(const CodegenOptions& options) {
   InsideFirmwareTree(root, summary.header_path);
   const std::string header = RenderTemplate(
       ReadFile(template_path),
-      GainTableValues(source, options.power_stage, std::string("gmaw-codegen ") + ToolchainVersion()),
+      GainTableValues(source, machine, std::string("gmaw-codegen ") + ToolchainVersion()),
       template_path);
 
   std::error_code ignored;

@@ -65,15 +65,37 @@ void PipelineOptions::ApplyDefaults() {
   const fs::path data = DefaultDataDir();
   if (log_paths.empty()) {
     log_paths.push_back((data / "openloop-paper.csv").string());
-    if (!known) known = ReadCircuitModel((data / "model-paper.json").string()).known;
+    if (machine_path.empty()) machine_path = (data / "machine-paper.json").string();
   }
+  if (!machine_path.empty()) machine = ReadMachineDescription(machine_path);
+  if (machine && known) {
+    const auto differs = [](double a, double b) { return std::fabs(a - b) > 1e-9 * std::fabs(b); };
+    if (differs(known->L_H, machine->source.L_H) ||
+        differs(known->RL_ohm, machine->source.RL_ohm)) {
+      std::ostringstream message;
+      message << "--known L_H=" << known->L_H << ",RL_ohm=" << known->RL_ohm
+              << " contradicts " << machine_path << ": $.source L_H = " << machine->source.L_H
+              << " H, RL_ohm = " << machine->source.RL_ohm
+              << " ohm; give the source's values once (the machine file, or --known alone)";
+      throw InputError(message.str());
+    }
+  }
+  if (machine && !known) known = machine->source;
   if (!known) {
     throw InputError(
         "the source's L and R_L are not given: the logs cannot tell them (identifying with "
-        "wrong ones fits a wrong model), so give them with --known L_H=...,RL_ohm=... (the "
-        "inductance and resistance of the source and its cable)");
+        "wrong ones fits a wrong model), so give them with --known L_H=...,RL_ohm=... or "
+        "--machine machine.json (the inductance and resistance of the source and its cable)");
   }
   if (spec_path.empty()) spec_path = (data / "spec-paper.json").string();
+  if (machine) {
+    const ControlSpec spec = ReadControlSpec(spec_path);
+    const std::string contradiction =
+        MachineContradiction(*machine, spec.control_rate_Hz, spec.e_w_min_V, spec.e_w_max_V);
+    if (!contradiction.empty()) {
+      throw InputError(spec_path + " and " + machine_path + ": " + contradiction);
+    }
+  }
   if (firmware_dir.empty()) {
     const fs::path installed = data.parent_path() / "firmware_template";
     const bool package_data =
@@ -150,6 +172,7 @@ void CheckOutputs(const PipelineOptions& options) {
   }
   std::vector<std::string> inputs = options.log_paths;
   inputs.push_back(options.spec_path);
+  if (!options.machine_path.empty()) inputs.push_back(options.machine_path);
   OutputFiles outputs(inputs);
   for (const char* name : kOutputNames) outputs.Declare((output_dir / name).string());
   outputs.Declare((output_dir / kManifestFileName).string());
@@ -272,6 +295,7 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
              design.model_path = staging.File("model.json");
              design.recorded_model_path = "model.json";
              design.spec_path = options.spec_path;
+             design.machine_path = options.machine_path;
              design.output_path = staging.File("design.json");
              std::ostringstream out;
              DesignCommandResult result = RunDesignCommand(design, out);
@@ -296,6 +320,7 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
              codegen.allow_miss = options.allow_miss;
              const CodegenSummary result = GenerateGainTable(codegen);
              if (!result.ok()) throw UnusableResult(result.message);
+             run.machine_name = result.machine_name;
              run.gain_table = ReadFile(result.header_path);
              WriteFileAtomically(staging.File("gain_table.hpp"), run.gain_table);
              return "generated/gain_table.hpp, " + std::to_string(run.gain_table.size()) +

@@ -155,6 +155,38 @@ void AddMetrics(HtmlReport& report, const PipelineRun& run) {
   }
 }
 
+// The machine the design was checked against and the firmware built for:
+// the pipeline's --machine, or the firmware template's board.
+void AddMachine(HtmlReport& report, const PipelineRun& run) {
+  report.AddHeading("The machine");
+  const double rate_Hz = run.design ? run.design->spec.control_rate_Hz : 100e3;
+  const MachineDescription machine =
+      run.options.machine ? *run.options.machine : TemplateMachine(rate_Hz);
+  const std::string file =
+      run.options.machine_path.empty() ? std::string("none: the firmware template's board")
+                                       : run.options.machine_path;
+  std::vector<std::vector<std::string>> rows = {
+      {"name", machine.name},
+      {"machine file", file},
+      {"source L, R_L (the source and its cable)",
+       Format(machine.source.L_H * 1e3, "%.4g") + " mH, " +
+           Format(machine.source.RL_ohm * 1e3, "%.4g") + " mohm"},
+      {"E_W = full-duty voltage x duty", Format(machine.full_duty_e_w_V, "%g") + " V x [" +
+                                             Format(machine.duty_min, "%g") + ", " +
+                                             Format(machine.duty_max, "%g") + "] = [" +
+                                             Format(machine.e_w_min_V(), "%g") + ", " +
+                                             Format(machine.e_w_max_V(), "%g") + "] V"},
+      {"control rate, PWM rate", Format(machine.control_rate_Hz, "%g") + " Hz, " +
+                                     Format(machine.pwm_rate_Hz, "%g") + " Hz"},
+      {"current ADC", Format(machine.i_w.per_count, "%g") + " A/count, offset " +
+                          Format(machine.i_w.offset_counts, "%g") + " counts"},
+      {"voltage ADC", Format(machine.u_arc.per_count, "%g") + " V/count, offset " +
+                          Format(machine.u_arc.offset_counts, "%g") + " counts"},
+      {"overcurrent trip", Format(machine.overcurrent_trip_A, "%g") + " A"},
+  };
+  report.AddTable({"machine", "value"}, rows);
+}
+
 void AddFirmware(HtmlReport& report, const PipelineRun& run) {
   report.AddHeading("The firmware");
   const FirmwareBuild& firmware = run.firmware;
@@ -194,6 +226,7 @@ void WriteReport(const std::string& path, const PipelineRun& run) {
                       std::to_string(run.logs.size()) + " weld log(s) and the spec " +
                       run.options.spec_path + ".");
   AddSteps(report, run);
+  AddMachine(report, run);
   AddData(report, run);
   AddModel(report, run);
   if (run.design) {

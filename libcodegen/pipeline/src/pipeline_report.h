@@ -25,6 +25,7 @@ struct PipelineRun {
   IdentificationResult identification;
   std::optional<ControllerDesign> design;
   DesignSources design_sources;
+  std::string machine_name;  // the machine the gain table was generated for
   std::string staged_firmware;
   std::string gain_table;
   FirmwareBuild firmware;

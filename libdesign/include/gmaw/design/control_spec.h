@@ -133,4 +133,8 @@ ControlSpec ReadControlSpec(const std::string& path);
 // included), so that design.json records exactly what was designed for.
 nlohmann::ordered_json ControlSpecToJson(const ControlSpec& spec);
 
+// A spec.json to start from (--example-spec): the paper's targets, every
+// key explained in its description.
+std::string ExampleControlSpecJson();
+
 }  // namespace gmaw

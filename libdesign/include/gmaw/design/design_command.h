@@ -27,6 +27,11 @@ struct DesignCommandOptions {
   std::string model_path;
   std::string recorded_model_path;  // the model's path as design.json records it ("": model_path)
   std::string spec_path;
+  // --machine: the machine the design is for (model/machine.h). Checked
+  // before anything is designed: the spec's control rate and E_W limits
+  // and the model's known L and R_L must be the machine's (InputError
+  // naming both files otherwise); recorded in design.json.
+  std::string machine_path;
   std::string output_path;    // -o: design.json (designing)
   std::string report_path;    // --report: HTML (optional)
   std::string evaluate_path;  // --evaluate: gains.json; evaluate instead
@@ -45,6 +50,14 @@ struct DesignCommandResult {
   DesignSources sources;
   bool outputs_written = false;  // false: a miss without allow_miss
 };
+
+// Throws InputError naming both files when the spec asks of the machine
+// what it cannot give (MachineContradiction) or the model was identified
+// with another source L and R_L than the machine's.
+void CheckDesignInputsAgainstMachine(const MachineDescription& machine,
+                                     const std::string& machine_path,
+                                     const CircuitModel& model, const std::string& model_path,
+                                     const ControlSpec& spec, const std::string& spec_path);
 
 // Reads the inputs (InputError with the file and JSON path of anything
 // wrong), designs or evaluates, writes the outputs atomically and prints

@@ -8,6 +8,7 @@
 //     "model": { "path", "sha256", "known", "short_circuit": {"parameters"},
 //                "arc": {"parameters"} },
 //     "spec":  { "path", "sha256", "values": <the gmaw-spec/1 document> },
+//     ["machine": { "path", "sha256", "values": <the gmaw-machine/1 document> }],
 //     "short_circuit" | "arc": {
 //        "gains": { "Kp", "Ti_s", "Td_s", "N" },
 //        "zeros_rad_per_s": [w_a, w_b], "high_frequency_gain_V_per_A",
@@ -44,6 +45,7 @@
 // and verdict under "schema": "gmaw-evaluation/1", with "gains": {"path",
 // "sha256"} in place of the search.
 
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -51,6 +53,7 @@
 #include "gmaw/design/controller_config.h"
 #include "gmaw/design/controller_design.h"
 #include "gmaw/design/pid_gains.h"
+#include "gmaw/model/machine.h"
 
 namespace gmaw {
 
@@ -62,6 +65,11 @@ struct DesignSources {
   std::string spec_sha256;
   std::string gains_path;    // --evaluate only
   std::string gains_sha256;
+  // --machine: the machine the design was checked against, written into
+  // design.json ($.machine: path, sha256, values) for gmaw-codegen.
+  std::optional<MachineDescription> machine;
+  std::string machine_path;
+  std::string machine_sha256;
 };
 
 nlohmann::ordered_json LoopAnalysisToJson(const LoopAnalysis& analysis);

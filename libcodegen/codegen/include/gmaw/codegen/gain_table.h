@@ -9,6 +9,8 @@
 //   $.meets_spec      whether the design met its spec
 //   $.model.sha256    provenance of the model and the spec it was made from
 //   $.spec.sha256
+//   $.machine.values  the machine (model/machine.h) the design was checked
+//   $.machine.sha256  against, when it names one
 //   $.short_circuit.gains, $.arc.gains, $.spec.values
 //                     the verified gains and the spec: the controller table
 //                     is made again from them (MakeControllerConfig, the
@@ -22,10 +24,12 @@
 // verified; the same design gives the same bytes.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "gmaw/codegen/template_renderer.h"
 #include "gmaw/design/controller_config.h"
+#include "gmaw/model/machine.h"
 
 namespace gmaw {
 
@@ -36,6 +40,9 @@ struct GainTableSource {
   std::string design_sha256;
   std::string model_sha256;
   std::string spec_sha256;
+  // $.machine.values, when the design was checked against a machine.
+  std::optional<MachineDescription> machine;
+  std::string machine_sha256;
   // Empty when $.controller is what the gains make under the spec;
   // otherwise the first differing key ("$.controller.short_circuit.Kp =
   // 42.5 where 4.25 is made ...").
@@ -46,25 +53,16 @@ struct GainTableSource {
 // the file and JSON path of a missing or malformed key.
 GainTableSource ReadGainTableSource(const std::string& design_path);
 
-// The machine the table is for.
-struct PowerStage {
-  double full_duty_e_w_V = 200.0;  // E_W = full_duty_e_w_V x duty
-  double max_duty = 0.5;           // the converter's limit
-  // TIM1's clock; one centre-aligned PWM period per control period is
-  // 2 ARR clocks, so the rate must divide half of it.
-  std::uint32_t pwm_timer_clock_Hz = 168'000'000;
-};
-
-// Why a table cannot go into the firmware: its E_W limits need a duty
-// outside [0, max_duty], or its control rate is not a whole number of PWM
-// timer clocks per period (or needs an ARR beyond 16 bits). Empty when it
-// can.
-std::string GainTableRefusal(const GainTableSource& source, const PowerStage& stage);
+// Why a table cannot go into the firmware of `machine`: its control rate
+// is not the machine's, or not a whole number of the machine's PWM
+// periods of whole timer clocks (16-bit ARR), or its E_W limits need a
+// duty outside the machine's duty limits. Empty when it can.
+std::string GainTableRefusal(const GainTableSource& source, const MachineDescription& machine);
 
 // The placeholders' values: exact literals (sample_time_s, duty_max,
 // short_circuit_Kp, detector_gradient_a, ...), the same values in decimal
 // for the header's comments (*_decimal), provenance and version strings.
-TemplateValues GainTableValues(const GainTableSource& source, const PowerStage& stage,
+TemplateValues GainTableValues(const GainTableSource& source, const MachineDescription& machine,
                                const std::string& tool_version);
 
 }  // namespace gmaw

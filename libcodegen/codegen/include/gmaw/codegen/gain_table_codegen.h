@@ -20,8 +20,9 @@
 
 namespace gmaw {
 
-// The firmware template this build of gmaw ships (firmware_template/ in
-// the source tree).
+// The firmware template of the source tree this build of gmaw came from;
+// empty for an installed gmaw (bin/ beside share/gmaw/firmware_template),
+// whose template is package data, never written: give a copy of it.
 std::string DefaultFirmwareDir();
 
 struct CodegenOptions {
@@ -33,11 +34,15 @@ struct CodegenOptions {
   // Compare the header in the tree with what the design gives; write
   // nothing.
   bool check = false;
-  PowerStage power_stage;
+  // machine.json (model/machine.h): the board's scaling and trip and the
+  // converter's limits written into the header. Default: the design's
+  // $.machine; with neither, the firmware template's board at the
+  // design's control rate. Named when the design has one, it must be
+  // the same machine (InputError otherwise).
+  std::string machine_path;
 
   // False, with the reason in *error, unless design_path and firmware_dir
-  // are set and the power stage is physical (full duty E_W > 0, max duty
-  // in (0, 1], a timer clock).
+  // are set.
   bool IsValid(std::string* error) const;
 };
 
@@ -53,6 +58,7 @@ struct CodegenSummary {
   CodegenStatus status = CodegenStatus::kRefused;
   std::string header_path;
   std::string message;  // one line for the user
+  std::string machine_name;  // the machine the header is for
 
   // Written, unchanged or up to date.
   bool ok() const {

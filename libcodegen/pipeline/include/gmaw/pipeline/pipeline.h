@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "gmaw/model/circuit_model.h"
+#include "gmaw/model/machine.h"
 #include "gmaw/log/weld_log.h"
 
 namespace gmaw {
@@ -47,6 +48,14 @@ struct PipelineOptions {
   // (<data>/model-paper.json).
   std::optional<SourceParameters> known;
   std::string spec_path;               // default: <data>/spec-paper.json
+  // machine.json (gmaw/model/machine.h): the source's L and R_L when
+  // `known` is not given (both given, they must agree), the converter,
+  // rates, ADC scaling and trip the design is checked against and the
+  // firmware is built for. Checked against the spec by ApplyDefaults,
+  // before any step. Default: <data>/machine-paper.json with the sample
+  // log, none with the user's logs (the firmware template's board).
+  std::string machine_path;
+  std::optional<MachineDescription> machine;  // read by ApplyDefaults
   // The firmware tree the gain table is written into and built. Default:
   // the source tree's firmware_template when run from a build tree; for an
   // installed gmaw, whose share/gmaw is package data never written, a copy
@@ -61,8 +70,10 @@ struct PipelineOptions {
   bool allow_miss = false;
   bool quiet = false;
 
-  // Fills the defaults that depend on where the data are; throws
-  // InputError when logs are given without the known L and R_L.
+  // Fills the defaults that depend on where the data are and reads the
+  // machine; throws InputError when logs are given without the known L
+  // and R_L (from --known or the machine), when --known contradicts the
+  // machine, or when the spec asks what the machine cannot give.
   void ApplyDefaults();
   // False, with the reason, for an empty output folder or non-positive
   // durations.

@@ -1,0 +1,110 @@
+#pragma once
+// The welding machine a controller is designed for and built into: the
+// source and its cable (the L and R_L the logs cannot tell), the converter
+// (E_W as a duty of its full-duty voltage), the control and PWM rates, the
+// board's ADC scaling and its trip limit. One file, machine.json
+// (`"schema": "gmaw-machine/1"`, docs/INTERFACES.md), read by the pipeline,
+// gmaw-design and gmaw-codegen and checked against the spec before any
+// step runs:
+//
+//   E_W     = full_duty_e_w_V d,   d in [duty_min, duty_max]
+//   i_W     = (counts_I - offset_counts) A_per_count      (12-bit ADC)
+//   U_arc   = (counts_U - offset_counts) V_per_count
+//   T       = 1 / control_rate_Hz, one control step per
+//             pwm_rate_Hz / control_rate_Hz PWM periods (TIM1's RCR)
+//
+// so the spec's e_w_limits_V must lie inside [duty_min, duty_max]
+// full_duty_e_w_V, its control rate must be the machine's, and the ADC's
+// full scale must reach past the overcurrent trip (a trip the ADC cannot
+// measure never fires).
+
+#include <cstdint>
+#include <string>
+
+#include "gmaw/model/circuit_model.h"
+
+namespace gmaw {
+
+class JsonNode;
+
+// One ADC channel: physical value = (counts - offset_counts) x per_count.
+struct AdcScaling {
+  double per_count = 0;       // A or V per count
+  double offset_counts = 0;   // counts at zero
+};
+
+struct MachineDescription {
+  std::string name;
+  SourceParameters source;                 // L_H, RL_ohm of the source and its cable
+  double full_duty_e_w_V = 200.0;          // E_W at 100 % duty
+  double duty_min = 0.0;
+  double duty_max = 0.5;
+  double control_rate_Hz = 100e3;
+  double pwm_rate_Hz = 100e3;              // a whole multiple of the control rate
+  // TIM1's clock, set by the firmware template's clock tree (not a
+  // machine.json key: another clock is another firmware).
+  std::uint32_t pwm_timer_clock_Hz = 168'000'000;
+  AdcScaling i_w{0.15, 0};                 // A per count
+  AdcScaling u_arc{0.02, 0};               // V per count
+  double overcurrent_trip_A = 550.0;       // measured |i_W| that forces the safe state
+
+  double e_w_min_V() const { return full_duty_e_w_V * duty_min; }
+  double e_w_max_V() const { return full_duty_e_w_V * duty_max; }
+  std::uint32_t pwm_periods_per_control_step() const {
+    return static_cast<std::uint32_t>(pwm_rate_Hz / control_rate_Hz + 0.5);
+  }
+};
+
+// The ranges machine.json accepts (INTERFACES.md):
+//   full_duty_e_w_V [1, 1000] V; duty limits in [0, 1], min < max;
+//   control_rate_Hz [10e3, 200e3] Hz; pwm_rate_Hz a whole multiple (1..16)
+//   of it, at most 500 kHz, and a whole number of timer clocks per half
+//   period of the 168 MHz timer (centre-aligned: 2 ARR clocks per
+//   period, ARR < 2^16);
+//   A_per_count [1e-3, 10] A;
+//   V_per_count [1e-4, 1] V; offsets [0, 4095] counts;
+//   overcurrent_trip_A [1, 5000] A, within the current ADC's full scale.
+struct MachineRanges {
+  double full_duty_min_V = 1.0, full_duty_max_V = 1000.0;
+  double control_rate_min_Hz = 10e3, control_rate_max_Hz = 200e3;
+  double pwm_rate_max_Hz = 500e3;
+  int pwm_periods_per_step_max = 16;
+  double current_per_count_min_A = 1e-3, current_per_count_max_A = 10.0;
+  double voltage_per_count_min_V = 1e-4, voltage_per_count_max_V = 1.0;
+  double offset_max_counts = 4095;
+  double trip_min_A = 1.0, trip_max_A = 5000.0;
+  int adc_full_scale_counts = 4095;  // 12 bits
+};
+inline constexpr MachineRanges kMachineRanges{};
+
+// Reads a gmaw-machine/1 document. Throws InputError with the file and
+// JSON path of a missing, out-of-range or unknown key (with the nearest
+// known one), and of facts that contradict each other (a PWM rate that is
+// not a multiple of the control rate, a trip past the ADC's full scale).
+MachineDescription ReadMachineDescription(const JsonNode& root);
+MachineDescription ReadMachineDescription(const std::string& path);
+
+// The machine the firmware template's board was written for (the paper's
+// Intellimig 500, data/machine-paper.json), controlled and switched at
+// `control_rate_Hz`: what gmaw-codegen builds for when neither the design
+// nor the command line names a machine.
+MachineDescription TemplateMachine(double control_rate_Hz = 100e3);
+
+// What a spec asks of the machine that it cannot give, in words naming
+// both files' keys; empty when it can. `spec_e_w_min_V` etc. are the
+// spec's values (design/control_spec.h), passed as numbers so that the
+// model part needs no design types.
+std::string MachineContradiction(const MachineDescription& machine,
+                                 double spec_control_rate_Hz, double spec_e_w_min_V,
+                                 double spec_e_w_max_V);
+
+// The document ReadMachineDescription reads back to `machine`, with
+// `description` (omitted when empty) saying what the keys mean.
+std::string MachineDescriptionJson(const MachineDescription& machine,
+                                   const std::string& description = "");
+
+// A machine.json to start from (--example-machine): the template's
+// board, every key explained in its description.
+std::string ExampleMachineJson();
+
+}  // namespace gmaw
