@@ -118,11 +118,13 @@ TEST(WeldLogReader, MapsAnAcquisitionExportByColumnsAndUnits) {
   EXPECT_DOUBLE_EQ(log.i_w_A[1], 200.0);
 }
 
-TEST(WeldLogReader, LetsUnitsOverrideTheUnitANameCarries) {
+TEST(WeldLogReader, LetsUnitsGiveTheUnitANameLacksButNotContradictOne) {
   LogReadOptions options;
   options.ParseUnitsFlag("time=us");
-  const WeldLog log = ParseWeldLog("t_s,i_w_A,u_arc_V\n0,1,2\n20,1,2\n", "weld.csv", options);
+  const WeldLog log = ParseWeldLog("time,i_w_A,u_arc_V\n0,1,2\n20,1,2\n", "weld.csv", options);
   EXPECT_NEAR(log.time_s[1], 20e-6, kUnitConversionTolerance);
+  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n20,1,2\n", options),
+              HasSubstr("'t_s' is in s by its name, but --units time=us says otherwise"));
 }
 
 TEST(WeldLogReader, RefusesBadColumnAndUnitFlagsNamingTheItem) {

@@ -10,6 +10,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -56,15 +57,35 @@ struct UnitInfo {
 };
 
 // The units a column may be in (case-insensitive, so no milli-ampere, whose
-// "ma" would read as mega-ampere).
-constexpr std::array<UnitInfo, 7> kUnits = {{
+// "ma" would read as mega-ampere). µs in both of its code points (the
+// micro sign U+00B5 and the Greek mu U+03BC, in UTF-8).
+constexpr std::array<UnitInfo, 10> kUnits = {{
     {"s", "s", 1.0},
+    {"sec", "s", 1.0},
     {"ms", "s", 1e-3},
     {"us", "s", 1e-6},
+    {"\xC2\xB5s", "s", 1e-6},
+    {"\xCE\xBCs", "s", 1e-6},
     {"A", "A", 1.0},
     {"kA", "A", 1e3},
     {"V", "V", 1.0},
     {"kV", "V", 1e3},
+}};
+
+// The names each signal goes by, normalised (lower case, without spaces,
+// `_`, `-` and `.`): gmaw's own, and those acquisition software and
+// welding monitors write.
+struct SignalNames {
+  LogSignal signal;
+  std::array<const char*, 8> names;  // nullptr-terminated
+};
+constexpr std::array<SignalNames, kSignalCount> kSignalNames = {{
+    {LogSignal::kTime, {"t", "time", "xvalue", nullptr}},
+    {LogSignal::kSourceVoltage, {"ew", "sourcevoltage", "esource", nullptr}},
+    {LogSignal::kCurrent,
+     {"iw", "i", "current", "weldcurrent", "weldingcurrent", "arccurrent", "iarc", nullptr}},
+    {LogSignal::kJointVoltage,
+     {"uarc", "u", "v", "voltage", "arcvoltage", "weldvoltage", "weldingvoltage", "uw"}},
 }};
 
 char LowerAscii(char c) {
@@ -112,6 +133,13 @@ std::string ShortestText(double value) {
   return std::string(buffer.data(), result.ptr);
 }
 
+// A measured value for a message: six significant digits.
+std::string Sig6(double value) {
+  std::array<char, 32> buffer{};
+  std::snprintf(buffer.data(), buffer.size(), "%.6g", value);
+  return buffer.data();
+}
+
 const UnitInfo* FindUnit(std::string_view name, std::string_view si_unit) {
   for (const UnitInfo& unit : kUnits) {
     if (unit.si_unit == si_unit && EqualsIgnoreCase(unit.name, name)) return &unit;
@@ -119,23 +147,77 @@ const UnitInfo* FindUnit(std::string_view name, std::string_view si_unit) {
   return nullptr;
 }
 
-// The unit a column name carries: "t_ms", "Time [ms]", "Time (ms)".
-std::optional<double> UnitFactorOfName(std::string_view name,
-                                       std::string_view si_unit) {
-  std::string_view suffix;
+const UnitInfo* FindAnyUnit(std::string_view name) {
+  for (const UnitInfo& unit : kUnits) {
+    if (EqualsIgnoreCase(unit.name, name)) return &unit;
+  }
+  return nullptr;
+}
+
+// A column name split into what it names and the unit it is written in:
+// "t_ms", "Time [ms]", "Time(ms)", "t/ms", "Time ms"; "" for no unit. A
+// bracket, parenthesis or slash always marks a unit (known or not); `_` or
+// a space only before a known unit, so "i_w" is a name, not i in "w".
+struct ColumnName {
+  std::string_view base;
+  std::string_view unit;
+};
+
+ColumnName SplitColumnName(std::string_view name) {
+  name = Trim(name);
   if (!name.empty() && (name.back() == ']' || name.back() == ')')) {
     const char open = name.back() == ']' ? '[' : '(';
     const std::size_t at = name.rfind(open);
-    if (at == std::string_view::npos) return std::nullopt;
-    suffix = Trim(name.substr(at + 1, name.size() - at - 2));
-  } else {
-    const std::size_t at = name.find_last_of("_ ");
-    if (at == std::string_view::npos) return std::nullopt;
-    suffix = name.substr(at + 1);
+    if (at != std::string_view::npos) {
+      return {Trim(name.substr(0, at)), Trim(name.substr(at + 1, name.size() - at - 2))};
+    }
   }
-  const UnitInfo* unit = FindUnit(suffix, si_unit);
+  const std::size_t slash = name.rfind('/');
+  if (slash != std::string_view::npos && slash > 0) {
+    return {Trim(name.substr(0, slash)), Trim(name.substr(slash + 1))};
+  }
+  const std::size_t at = name.find_last_of("_ ");
+  if (at != std::string_view::npos && at > 0 && FindAnyUnit(name.substr(at + 1)) != nullptr) {
+    return {Trim(name.substr(0, at)), name.substr(at + 1)};
+  }
+  return {name, {}};
+}
+
+std::string NormalisedName(std::string_view base) {
+  std::string normal;
+  for (char c : base) {
+    if (c == ' ' || c == '_' || c == '-' || c == '.' || c == '"') continue;
+    normal += LowerAscii(c);
+  }
+  return normal;
+}
+
+bool NamesSignal(std::string_view base, LogSignal signal) {
+  const std::string normal = NormalisedName(base);
+  for (const SignalNames& entry : kSignalNames) {
+    if (entry.signal != signal) continue;
+    for (const char* known : entry.names) {
+      if (known != nullptr && normal == known) return true;
+    }
+  }
+  return false;
+}
+
+// The unit a column name carries: "t_ms", "Time [ms]", "Time (ms)", "t/ms".
+std::optional<double> UnitFactorOfName(std::string_view name,
+                                       std::string_view si_unit) {
+  const ColumnName split = SplitColumnName(name);
+  if (split.unit.empty()) return std::nullopt;
+  const UnitInfo* unit = FindUnit(split.unit, si_unit);
   if (unit == nullptr) return std::nullopt;
   return unit->factor;
+}
+
+const char* UnitNameOf(double factor, std::string_view si_unit) {
+  for (const UnitInfo& unit : kUnits) {
+    if (unit.si_unit == si_unit && unit.factor == factor) return unit.name;
+  }
+  return "?";
 }
 
 const SignalInfo* FindSignalByKey(std::string_view key) {
@@ -333,8 +415,18 @@ struct KeptColumn {
 class Parser {
  public:
   Parser(std::string name, LogReadOptions options)
-      : name_(std::move(name)), options_(std::move(options)) {
+      : name_(std::move(name)), options_(std::move(options)), rebuild_time_(options_.rate_Hz > 0) {
     log_.path = name_;
+    const double rate = options_.rate_Hz;
+    if (!(rate == 0 || (rate >= LogReadOptions::kMinRate_Hz && rate <= LogReadOptions::kMaxRate_Hz))) {
+      throw InputError("--rate-Hz: " + ShortestText(rate) +
+                       " Hz is outside the accepted range [1000, 1e7] Hz of a weld acquisition");
+    }
+    const double ew = options_.constant_source_voltage_V;
+    if (!std::isnan(ew) && !(ew > 0 && ew <= LogReadOptions::kMaxVoltage_V)) {
+      throw InputError("--e-w-V: " + ShortestText(ew) +
+                       " V is outside the accepted range (0, 200] V of a welding source");
+    }
   }
 
   // The size of the whole log in bytes, if known: the columns are sized
@@ -368,7 +460,12 @@ class Parser {
            "only " + std::to_string(samples_) + " sample(s): a weld log needs at least two");
     }
     ApplyUnitFactors();
+    if (rebuild_time_) RebuildTime();
+    if (std::isfinite(options_.constant_source_voltage_V)) {
+      log_.e_w_V.assign(samples_, options_.constant_source_voltage_V);
+    }
     MeasureSampling();
+    if (options_.check_welding_ranges) CheckWeldingRanges();
     FlagFullScale();
     return std::move(log_);
   }
@@ -379,37 +476,163 @@ class Parser {
     throw InputError(FileLocation(name_, line, column) + ": " + message);
   }
 
+  // The delimiter a header line uses most; a tab or `;` wins a tie, since
+  // names rarely contain them.
+  static char ChooseDelimiter(std::string_view header) {
+    const auto count = [&](char c) { return std::count(header.begin(), header.end(), c); };
+    const long tabs = count('\t');
+    const long semicolons = count(';');
+    const long commas = count(',');
+    if (tabs > 0 && tabs >= semicolons && tabs >= commas) return '\t';
+    if (semicolons > 0 && semicolons >= commas) return ';';
+    return ',';
+  }
+
+  static std::vector<std::string_view> SplitFields(std::string_view line, char delimiter) {
+    std::vector<std::string_view> fields;
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t at = line.find(delimiter, start);
+      fields.push_back(
+          Trim(line.substr(start, at == std::string_view::npos ? std::string_view::npos
+                                                               : at - start)));
+      if (at == std::string_view::npos) break;
+      start = at + 1;
+    }
+    return fields;
+  }
+
+  // A whole field is one number (a decimal comma allowed where the
+  // delimiter is not a comma).
+  static bool IsNumber(std::string_view field, char delimiter) {
+    if (field.empty()) return false;
+    const char* p = field.data();
+    const char* const end = p + field.size();
+    if (*p == '+' || *p == '-') ++p;
+    for (const char point : {'.', ','}) {
+      if (point == ',' && delimiter == ',') continue;
+      double value = 0;
+      const fast_float::parse_options format(fast_float::chars_format::general, point);
+      const auto parsed = fast_float::from_chars_advanced(p, end, value, format);
+      if (parsed.ec == std::errc() && parsed.ptr == end) return true;
+    }
+    return false;
+  }
+
+  static bool HasNumber(std::string_view line) {
+    const char delimiter = ChooseDelimiter(line);
+    for (const std::string_view field : SplitFields(line, delimiter)) {
+      if (IsNumber(field, delimiter)) return true;
+    }
+    return false;
+  }
+
+  // `header` names columns (none of its fields is a number) and `row`
+  // holds as many fields, each empty or a number, one at least.
+  static bool IsHeaderOf(std::string_view header, std::string_view row) {
+    const char delimiter = ChooseDelimiter(header);
+    const std::vector<std::string_view> names = SplitFields(header, delimiter);
+    const std::vector<std::string_view> fields = SplitFields(row, delimiter);
+    if (names.size() != fields.size()) return false;
+    for (const std::string_view name : names) {
+      if (IsNumber(HeaderName(name), delimiter)) return false;
+    }
+    bool any = false;
+    for (const std::string_view field : fields) {
+      if (field.empty()) continue;
+      if (!IsNumber(field, delimiter)) return false;
+      any = true;
+    }
+    return any;
+  }
+
   // Metadata, comments and blank lines, then the header; returns the bytes
-  // of the lines it took.
+  // of the lines it took. The header is found among the first
+  // kHeaderSearchLines lines that are neither blank nor comments (weld_log.h);
+  // until it is, the lines wait in the window (nothing is used).
   std::size_t ReadMetadataAndHeader(std::string_view window, bool last) {
+    constexpr int kHeaderSearchLines = 200;
     std::size_t at = 0;
     if (line_ == 0 && !bom_checked_) {
       if (window.size() < 3 && !last) return 0;
       if (window.substr(0, 3) == "\xEF\xBB\xBF") at = 3;  // UTF-8 byte-order mark
       bom_checked_ = true;
     }
+    struct Line {
+      std::string_view text;
+      std::size_t next = 0;  // the offset after its line end
+      bool content = false;  // neither blank nor a comment
+    };
+    std::vector<Line> lines;
+    std::optional<std::size_t> header;
+    std::optional<std::size_t> previous_content;
+    int content_lines = 0;
     const char* const window_end = window.data() + window.size();
-    while (at < window.size()) {
-      const char* const line_begin = window.data() + at;
+    std::size_t pos = at;
+    bool searched_enough = false;
+    while (pos < window.size()) {
+      const char* const line_begin = window.data() + pos;
       const char* const line_end = FindLineEnd(line_begin, window_end);
       // Without the line end, or with a CR that may be half a CRLF, the
       // line may go on in the next piece.
       if (!last && (line_end == window_end || (*line_end == '\r' && line_end + 1 == window_end))) {
         break;
       }
-      const std::string_view line(line_begin, static_cast<std::size_t>(line_end - line_begin));
-      at = line_end == window_end
-               ? window.size()
-               : static_cast<std::size_t>(SkipLineEnd(line_end, window_end) - window.data());
+      Line line;
+      line.text = std::string_view(line_begin, static_cast<std::size_t>(line_end - line_begin));
+      line.next = line_end == window_end
+                      ? window.size()
+                      : static_cast<std::size_t>(SkipLineEnd(line_end, window_end) - window.data());
+      const std::string_view trimmed = Trim(line.text);
+      line.content = !trimmed.empty() && trimmed.front() != '#';
+      lines.push_back(line);
+      pos = line.next;
+      if (!line.content) continue;
+      if (previous_content && IsHeaderOf(lines[*previous_content].text, line.text)) {
+        header = *previous_content;
+        break;
+      }
+      previous_content = lines.size() - 1;
+      if (++content_lines >= kHeaderSearchLines) {
+        searched_enough = true;
+        break;
+      }
+    }
+    if (!header) {
+      if (!searched_enough && !(last && pos >= window.size())) return at;  // wait for more
+      // No names over numbers: the first line without a number, or else the
+      // first line, is the header (the messages then say what is wrong).
+      for (std::size_t k = 0; k < lines.size() && !header; ++k) {
+        if (lines[k].content && !HasNumber(lines[k].text)) header = k;
+      }
+      for (std::size_t k = 0; k < lines.size() && !header; ++k) {
+        if (lines[k].content) header = k;
+      }
+    }
+    const std::size_t taken = header ? *header + 1 : lines.size();
+    for (std::size_t k = 0; k < taken; ++k) {
       ++line_;
-      const std::string_view trimmed = Trim(line);
-      if (trimmed.empty()) continue;
-      if (trimmed.front() != '#') {
-        const std::size_t header_line = line_;
-        SplitHeader(line);
-        MapColumns(header_line);
+      const std::string_view trimmed = Trim(lines[k].text);
+      if (header && k == *header) {
+        SplitHeader(lines[k].text);
+        MapColumns(line_);
         header_read_ = true;
-        return at;
+        return lines[k].next;
+      }
+      if (trimmed.empty()) continue;
+      if (trimmed.front() != '#') {  // an instrument's line before the header
+        const char delimiter = ChooseDelimiter(trimmed);
+        const std::size_t cut = trimmed.find(delimiter);
+        const std::string key(HeaderName(trimmed.substr(0, cut)));
+        std::string value;
+        if (cut != std::string_view::npos) {
+          for (const std::string_view field : SplitFields(trimmed.substr(cut + 1), delimiter)) {
+            if (field.empty()) continue;
+            value += (value.empty() ? "" : " ") + std::string(HeaderName(field));
+          }
+        }
+        if (!key.empty()) log_.metadata.emplace_back(key, value);
+        continue;
       }
       const std::string_view body = Trim(trimmed.substr(1));
       const std::size_t colon = body.find(':');
@@ -418,22 +641,11 @@ class Parser {
                                    std::string(Trim(body.substr(colon + 1))));
       }
     }
-    return at;
+    return lines.empty() ? at : lines.back().next;
   }
 
   void SplitHeader(std::string_view header) {
-    // The delimiter the header uses most; a tab or `;` wins a tie, since
-    // names rarely contain them.
-    const auto count = [&](char c) { return std::count(header.begin(), header.end(), c); };
-    const long tabs = count('\t');
-    const long semicolons = count(';');
-    const long commas = count(',');
-    delimiter_ = ',';
-    if (tabs > 0 && tabs >= semicolons && tabs >= commas) {
-      delimiter_ = '\t';
-    } else if (semicolons > 0 && semicolons >= commas) {
-      delimiter_ = ';';
-    }
+    delimiter_ = ChooseDelimiter(header);
     std::size_t start = 0;
     while (true) {
       const std::size_t at = header.find(delimiter_, start);
@@ -456,30 +668,38 @@ class Parser {
   void MapColumns(std::size_t header_line) {
     for (const SignalInfo& info : kSignals) {
       std::vector<std::size_t> matches;
-      double name_factor = 1.0;
+      std::vector<std::size_t> without_unit;  // named as the signal, no usable unit
+      std::optional<double> name_factor;
       const auto given = options_.column_names.find(info.signal);
+      const auto unit_given = options_.unit_factors.find(info.signal);
+      const bool have_unit_flag = unit_given != options_.unit_factors.end();
       for (std::size_t field = 0; field < header_names_.size(); ++field) {
         const std::string& column = header_names_[field];
         if (given != options_.column_names.end()) {
           if (EqualsIgnoreCase(column, Trim(given->second))) {
             matches.push_back(field);
-            name_factor = UnitFactorOfName(column, info.si_unit).value_or(1.0);
+            name_factor = UnitFactorOfName(column, info.si_unit);
           }
           continue;
         }
-        const std::size_t base = std::strlen(info.base);
-        if (column.size() > base + 1 && EqualsIgnoreCase(column.substr(0, base), info.base) &&
-            column[base] == '_') {
-          if (const UnitInfo* unit = FindUnit(std::string_view(column).substr(base + 1),
-                                              info.si_unit)) {
-            matches.push_back(field);
-            name_factor = unit->factor;
-          }
+        const ColumnName split = SplitColumnName(column);
+        if (!NamesSignal(split.base, info.signal)) continue;
+        const UnitInfo* unit = split.unit.empty() ? nullptr : FindUnit(split.unit, info.si_unit);
+        if (unit != nullptr) {
+          matches.push_back(field);
+          name_factor = unit->factor;
+        } else if (split.unit.empty() && have_unit_flag) {
+          matches.push_back(field);
+        } else {
+          without_unit.push_back(field);
         }
       }
+      const bool constant_ew = info.signal == LogSignal::kSourceVoltage &&
+                               std::isfinite(options_.constant_source_voltage_V);
       const bool required =
-          info.signal == LogSignal::kTime ||
-          (info.signal == LogSignal::kSourceVoltage && options_.require_source_voltage) ||
+          (info.signal == LogSignal::kTime && !(options_.rate_Hz > 0)) ||
+          (info.signal == LogSignal::kSourceVoltage && options_.require_source_voltage &&
+           !constant_ew) ||
           (info.signal == LogSignal::kCurrent && options_.require_current) ||
           (info.signal == LogSignal::kJointVoltage && options_.require_joint_voltage);
       if (matches.empty()) {
@@ -489,15 +709,34 @@ class Parser {
                    "=" + given->second + "); the header has " + HeaderList());
         }
         if (!required) continue;
-        std::string expected;
+        std::string expected, units;
         for (const UnitInfo& unit : kUnits) {
           if (unit.si_unit != std::string_view(info.si_unit)) continue;
+          if (static_cast<unsigned char>(unit.name[0]) >= 0x80 || std::strlen(unit.name) > 2) continue;
           expected += (expected.empty() ? "" : " or ") + std::string(info.base) + "_" + unit.name;
+          units += (units.empty() ? "" : ", ") + std::string(unit.name);
+        }
+        std::string unitless;
+        if (!without_unit.empty()) {
+          unitless = " ('" + Shown(header_names_[without_unit[0]]) + "' names it but carries no unit " +
+                     "gmaw knows: give it with --units " + info.flag_key + "=" + units + ")";
+        }
+        std::string extra;
+        if (info.signal == LogSignal::kTime) {
+          extra = ", or give the sample rate with --rate-Hz";
+        } else if (info.signal == LogSignal::kSourceVoltage) {
+          extra = ", or a constant source voltage with --e-w-V";
         }
         Fail(header_line, 0,
              std::string("no ") + info.person + " column: expected " + expected +
-                 ", or name it with --columns " + info.flag_key + "=NAME; the header has " +
-                 HeaderList());
+                 ", or name it with --columns " + info.flag_key + "=NAME" + extra + unitless +
+                 "; the header has " + HeaderList());
+      }
+      if (constant_ew) {
+        Fail(header_line, 0,
+             "--e-w-V " + ShortestText(options_.constant_source_voltage_V) +
+                 " is for a log without a source voltage column, and this one has '" +
+                 header_names_[matches[0]] + "'");
       }
       if (matches.size() > 1) {
         Fail(header_line, 0,
@@ -514,12 +753,18 @@ class Parser {
                    kept.signal->person + " and the " + info.person);
         }
       }
-      const auto unit = options_.unit_factors.find(info.signal);
+      if (have_unit_flag && name_factor && *name_factor != unit_given->second) {
+        Fail(header_line, 0,
+             "column '" + header_names_[matches[0]] + "' is in " +
+                 UnitNameOf(*name_factor, info.si_unit) + " by its name, but --units " +
+                 info.flag_key + "=" + UnitNameOf(unit_given->second, info.si_unit) +
+                 " says otherwise: drop --units " + info.flag_key + ", or correct it");
+      }
       KeptColumn kept;
       kept.signal = &info;
       kept.field = matches[0];
       kept.name = header_names_[matches[0]];
-      kept.factor = unit != options_.unit_factors.end() ? unit->second : name_factor;
+      kept.factor = have_unit_flag ? unit_given->second : name_factor.value_or(1.0);
       kept_.push_back(kept);
     }
     slot_of_field_.assign(header_names_.size(), -1);
@@ -662,12 +907,14 @@ class Parser {
                  "column '" + kept_[slot].name + "': '" + Shown(FieldText(p, end, delimiter_)) +
                      "' is not a finite number (NaN and Inf are not samples)");
           }
-          if (slot == time_slot_) {
+          if (slot == time_slot_ && !rebuild_time_) {
             if (samples_ > 0 && !(value > previous_time_)) {
               Fail(line, column(p),
                    "time does not increase: " + Shown(FieldText(p, end, delimiter_)) +
                        " follows " + ShortestText(previous_time_) + " at line " +
-                       std::to_string(previous_time_line_));
+                       std::to_string(previous_time_line_) +
+                       " (a time printed with too few digits repeats values: give the "
+                       "sample rate with --rate-Hz to rebuild time from the sample index)");
             }
             previous_time_ = value;
             previous_time_line_ = line;
@@ -720,6 +967,101 @@ class Parser {
       for (double& value : Column(kept.signal->signal)) value *= kept.factor;
     }
   }
+
+  // t_k = t_0 + k / rate: the time column (if any) only gives t_0, and
+  // its mean step must agree with the rate given.
+  void RebuildTime() {
+    constexpr double kRateTolerance = 0.02;  // a clock is good to far better than 2 %
+    std::vector<double>& t = log_.time_s;
+    const double step = 1.0 / options_.rate_Hz;
+    if (time_slot_ >= 0 && t.size() >= 2) {
+      const double mean_step = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+      if (!(std::abs(mean_step / step - 1.0) <= kRateTolerance)) {
+        throw InputError(name_ + ": the time column '" + kept_[static_cast<std::size_t>(time_slot_)].name +
+                         "' has a mean step of " + Sig6(mean_step) +
+                         " s, but --rate-Hz " + Sig6(options_.rate_Hz) +
+                         " means steps of " + Sig6(step) +
+                         " s (they differ by more than 2 %: check the rate, or the "
+                         "time column's unit)");
+      }
+    }
+    const double t0 = t.empty() ? 0.0 : t.front();
+    t.resize(samples_);
+    for (std::size_t k = 0; k < samples_; ++k) t[k] = t0 + static_cast<double>(k) * step;
+  }
+
+  std::string ColumnNameOf(LogSignal signal) const {
+    for (const KeptColumn& kept : kept_) {
+      if (kept.signal->signal == signal) return kept.name;
+    }
+    return signal == LogSignal::kSourceVoltage ? "--e-w-V" : "time";
+  }
+
+  double MaxMagnitude(LogSignal signal) {
+    double largest = 0;
+    for (const double x : Column(signal)) largest = std::max(largest, std::abs(x));
+    return largest;
+  }
+
+  double FactorOf(LogSignal signal) const {
+    for (const KeptColumn& kept : kept_) {
+      if (kept.signal->signal == signal) return kept.factor;
+    }
+    return 1.0;
+  }
+
+  // LogReadOptions::check_welding_ranges.
+  void CheckWeldingRanges() {
+    const double rate = log_.rate_Hz;
+    if (!(rate >= LogReadOptions::kMinRate_Hz && rate <= LogReadOptions::kMaxRate_Hz)) {
+      std::string hint;
+      if (rate < LogReadOptions::kMinRate_Hz) {
+        hint = rate * 1e3 >= LogReadOptions::kMinRate_Hz
+                   ? "is the time in ms read as s (--units time=ms, or a name like 'Time [ms]')?"
+                   : "is the time in us read as s or ms (--units time=us)?";
+      } else {
+        hint = "is the time in s read as ms or us (--units time=s)?";
+      }
+      throw InputError(name_ + ": column '" + ColumnNameOf(LogSignal::kTime) +
+                       "': the median step " + Sig6(log_.sample_time_s) +
+                       " s is a sample rate of " + Sig6(rate) +
+                       " Hz, outside the 1 kHz to 10 MHz of a weld acquisition: " + hint);
+    }
+    if (has_current()) {
+      const double peak = MaxMagnitude(LogSignal::kCurrent);
+      const bool in_kA = FactorOf(LogSignal::kCurrent) == 1e3;
+      if (peak > LogReadOptions::kMaxCurrent_A) {
+        throw InputError(name_ + ": column '" + ColumnNameOf(LogSignal::kCurrent) +
+                         "': |i| reaches " + Sig6(peak) +
+                         " A, beyond the 2 kA of a welding current: " +
+                         (in_kA ? "is the column in A, not kA (--units iw=A)?"
+                                : "is it in mA, or a transducer's output not yet scaled to A?"));
+      }
+      if (peak < LogReadOptions::kMinPeakCurrent_A) {
+        throw InputError(name_ + ": column '" + ColumnNameOf(LogSignal::kCurrent) +
+                         "': |i| never exceeds " + Sig6(peak) +
+                         " A, below the 5 A of any weld: is the column in kA read as A "
+                         "(--units iw=kA, or a name like 'I [kA]')?");
+      }
+    }
+    for (const LogSignal signal : {LogSignal::kJointVoltage, LogSignal::kSourceVoltage}) {
+      if (Column(signal).empty()) continue;
+      const double peak = MaxMagnitude(signal);
+      if (peak > LogReadOptions::kMaxVoltage_V) {
+        throw InputError(name_ + ": column '" + ColumnNameOf(signal) + "': |" +
+                         (signal == LogSignal::kJointVoltage ? "u_arc" : "E_W") +
+                         "| reaches " + Sig6(peak) +
+                         " V, beyond the 200 V of a welding voltage: " +
+                         (FactorOf(signal) == 1e3
+                              ? "is the column in V, not kV (--units " +
+                                    std::string(signal == LogSignal::kJointVoltage ? "uarc" : "ew") +
+                                    "=V)?"
+                              : std::string("is it in mV, or is it the current (channels swapped)?")));
+      }
+    }
+  }
+
+  bool has_current() const { return !log_.i_w_A.empty(); }
 
   void MeasureSampling() {
     const std::vector<double>& t = log_.time_s;
@@ -781,6 +1123,7 @@ class Parser {
 
   const std::string name_;
   const LogReadOptions options_;
+  const bool rebuild_time_;  // --rate-Hz given
   WeldLog log_;
   std::size_t expected_bytes_ = 0;
   std::size_t line_ = 0;  // lines read so far

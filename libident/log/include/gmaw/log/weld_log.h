@@ -5,11 +5,25 @@
 // Format: optional `# key: value` metadata and `#` comments, one header
 // line naming the columns, then one row per sample. Delimiter `,`, `;` or
 // tab, detected from the header line; with `;` or tab the decimal
-// separator may be `,`, detected from the data. Columns are found by name,
-// case-insensitive, with the unit as suffix: t_s / t_ms / t_us, e_w_V,
-// i_w_A / i_w_kA, u_arc_V; other columns are ignored.
+// separator may be `,`, detected from the data.
+//
+// The header is the first line that names columns (no field of it is a
+// number) and is followed by a row of numbers with as many fields, so the
+// lines an oscilloscope or a monitor writes before it (`Model,MDO3024`,
+// `Sample Interval,1e-05`, `"Waveform Data"`, blank lines) are kept as
+// metadata, not taken for the header. Among the first 200 lines with no
+// such pair, the first line without a number is the header, as before.
+//
+// Columns are found by name, case-insensitive, spaces, `_`, `-` and `.`
+// ignored: time (t, time, x_value), source voltage (e_w, source voltage),
+// weld current (i_w, i, current, weld/welding/arc current) and joint
+// voltage (u_arc, u, v, voltage, arc/weld/welding voltage), each with its
+// unit written as `t_ms`, `Time [ms]`, `Time(ms)`, `t/ms` or `Time ms`
+// (s, sec, ms, us, µs; A, kA; V, kV). A name without a unit is used only
+// when --units gives it; other columns are ignored.
 
 #include <cstddef>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -29,15 +43,45 @@ struct LogReadOptions {
   // Units by signal where the name does not carry one (--units
   // time=ms,iw=kA): the factor that takes the column to SI.
   std::map<LogSignal, double> unit_factors;
-  // Which signals must be present (time is always required).
+  // Which signals must be present (time is always required, unless the
+  // sample rate is given).
   bool require_source_voltage = false;  // gmaw-ident needs E_W
   bool require_current = true;
   bool require_joint_voltage = true;
+
+  // --rate-Hz: the sample rate, in [1 kHz, 10 MHz]; 0 when not given.
+  // Time is then t_k = t_0 + k / rate (t_0 the time column's first value,
+  // or 0 without a time column), for a time column printed with too few
+  // digits to increase strictly, or none at all. A time column whose mean
+  // step differs from 1 / rate by more than 2 % is refused.
+  double rate_Hz = 0;
+  // --e-w-V: the source voltage E_W held constant at this value, in
+  // (0, 200] V, for a log without an E_W column (welding monitors record
+  // only U and I); a log that has one is refused. NaN when not given.
+  double constant_source_voltage_V = std::numeric_limits<double>::quiet_NaN();
+
+  // Refuse a log whose mapped values are not a weld's (the tools set it;
+  // the library's own tests read logs of a few made-up samples):
+  //   sample rate in [kMinRate_Hz, kMaxRate_Hz],
+  //   max |i| in [kMinPeakCurrent_A, kMaxCurrent_A],
+  //   max |u_arc|, max |E_W| <= kMaxVoltage_V,
+  // each outside named with its column, the value seen and the likely unit
+  // mistake (time in ms read as s, a current in A given as kA, ...).
+  bool check_welding_ranges = false;
+  static constexpr double kMinRate_Hz = 1e3;
+  static constexpr double kMaxRate_Hz = 1e7;
+  static constexpr double kMaxCurrent_A = 2e3;
+  // A weld current peaks at tens to hundreds of amperes; under 5 A the
+  // column is not a welding current in A (kA read as A, an unscaled shunt).
+  static constexpr double kMinPeakCurrent_A = 5.0;
+  static constexpr double kMaxVoltage_V = 200.0;
 
   // Parses "time=NAME,ew=NAME,..." into column_names. Throws InputError
   // naming the flag and the offending item.
   void ParseColumnsFlag(std::string_view flag);
   // Parses "time=ms,iw=kA" into unit_factors (s, ms, us; A, kA; V, kV).
+  // A unit that contradicts the one a column's name carries is refused
+  // when the log is read (`Time [ms]` with --units time=s).
   void ParseUnitsFlag(std::string_view flag);
 };
 
