@@ -2,7 +2,8 @@
 // gmaw-ident LOG... --known L_H=1.8e-4,RL_ohm=0.016 -o M.json
 //            [--validate LOG] [--report R.html] [--global] [--loss huber]
 //            [--fit current+voltage] [--initial-current measured] [--quiet]
-//            [--columns ...] [--units ...] [--threshold-V 14.4]
+//            [--columns ...] [--units ...] [--rate-Hz R] [--e-w-V V]
+//            [--accept-poor-fit] [--threshold-V 14.4]
 //
 // Identifies both phases of the switched circuit from the weld logs
 // (identification_run.h) and writes model.json (gmaw-model/1).
@@ -10,6 +11,7 @@
 #include <unistd.h>
 
 #include <iostream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,9 @@ struct IdentToolOptions {
   std::string report_path;
   std::string columns;
   std::string units;
+  double rate_Hz = 0;  // --rate-Hz
+  double e_w_V = std::numeric_limits<double>::quiet_NaN();  // --e-w-V
+  bool accept_poor_fit = false;
   bool quiet = false;
   IdentificationOptions identification;
 };
@@ -95,6 +100,11 @@ inline void AddIdentOptions(CLI::App& app, IdentToolOptions& options) {
   app.add_option("--columns", options.columns,
                  "column names as in the header: time=NAME,ew=NAME,iw=NAME,uarc=NAME");
   app.add_option("--units", options.units, "units of unsuffixed columns: time=ms,iw=kA,...");
+  app.add_option("--rate-Hz", options.rate_Hz, "the sample rate, in [1000, 1e7] Hz: time is rebuilt from the sample index (for a time column with repeated values, or none)");
+  app.add_option("--e-w-V", options.e_w_V, "a constant source voltage E_W, in (0, 200] V, for a log without an E_W column");
+  app.add_flag("--accept-poor-fit", options.accept_poor_fit,
+               "write model.json even when the fit is unusable (exit 3 otherwise), with "
+               "the verdict recorded in it");
   app.add_flag("--quiet", options.quiet, "no progress and no summary");
 }
 
@@ -105,6 +115,10 @@ inline int RunIdent(const IdentToolOptions& options) {
   request.known = ParseKnownValues(options.known);
   if (!options.columns.empty()) request.read.ParseColumnsFlag(options.columns);
   if (!options.units.empty()) request.read.ParseUnitsFlag(options.units);
+  request.read.rate_Hz = options.rate_Hz;
+  request.read.constant_source_voltage_V = options.e_w_V;
+  request.read.check_welding_ranges = true;
+  request.accept_poor_fit = options.accept_poor_fit;
   request.options = options.identification;
   request.model_path = options.output_path;
   request.validate_paths = options.validate_paths;

@@ -1,5 +1,6 @@
 #pragma once
 // gmaw-metrics LOG... [--json] [--threshold-V 14.4] [--columns ...] [--units ...]
+//              [--rate-Hz R] [--e-w-V V]
 //
 // The paper's performance measures (its tables 7 and 9) of one or several
 // weld logs, side by side: a plain table for people, or with --json the
@@ -12,6 +13,7 @@
 // stderr and in the JSON's "warnings" (weld_metrics.h).
 
 #include <iostream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,8 @@ struct MetricsToolOptions {
   SegmentationOptions segmentation;
   std::string columns;  // --columns time=NAME,iw=NAME,uarc=NAME
   std::string units;    // --units time=ms,iw=kA
+  double rate_Hz = 0;   // --rate-Hz
+  double e_w_V = std::numeric_limits<double>::quiet_NaN();  // --e-w-V
 };
 
 inline void AddMetricsOptions(CLI::App& app, MetricsToolOptions& options) {
@@ -58,6 +62,8 @@ inline void AddMetricsOptions(CLI::App& app, MetricsToolOptions& options) {
                  "column names as in the header: time=NAME,iw=NAME,uarc=NAME");
   app.add_option("--units", options.units,
                  "units of columns whose names carry none: time=s|ms|us,iw=A|kA,uarc=V|kV");
+  app.add_option("--rate-Hz", options.rate_Hz, "the sample rate, in [1000, 1e7] Hz: time is rebuilt from the sample index (for a time column with repeated values, or none)");
+  app.add_option("--e-w-V", options.e_w_V, "a constant source voltage E_W, in (0, 200] V, for a log without an E_W column");
 }
 
 // Measures the logs and writes the table or the JSON to `out`; a log
@@ -66,6 +72,9 @@ inline int RunMetrics(const MetricsToolOptions& options, std::ostream& out, std:
   LogReadOptions read;
   if (!options.columns.empty()) read.ParseColumnsFlag(options.columns);
   if (!options.units.empty()) read.ParseUnitsFlag(options.units);
+  read.rate_Hz = options.rate_Hz;
+  read.constant_source_voltage_V = options.e_w_V;
+  read.check_welding_ranges = true;
   const std::vector<WeldMetrics> metrics =
       MeasureWeldLogs(options.log_paths, read, options.segmentation);
   for (const WeldMetrics& m : metrics) {

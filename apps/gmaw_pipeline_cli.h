@@ -7,6 +7,7 @@
 // (pipeline.h). With no LOG, the sample log shipped in data/.
 
 #include <iostream>
+#include <limits>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -22,6 +23,8 @@ struct PipelineCommandOptions {
   std::string known;    // "L_H=...,RL_ohm=..."
   std::string columns;  // --columns
   std::string units;    // --units
+  double rate_Hz = 0;   // --rate-Hz
+  double e_w_V = std::numeric_limits<double>::quiet_NaN();  // --e-w-V
 };
 
 inline void AddPipelineOptions(CLI::App& app, PipelineCommandOptions& options) {
@@ -45,6 +48,8 @@ inline void AddPipelineOptions(CLI::App& app, PipelineCommandOptions& options) {
       ->capture_default_str();
   app.add_option("--columns", options.columns, "column names: time=NAME,ew=NAME,iw=NAME,uarc=NAME");
   app.add_option("--units", options.units, "units where names carry none: time=ms,iw=kA");
+  app.add_option("--rate-Hz", options.rate_Hz, "the sample rate, in [1000, 1e7] Hz: time is rebuilt from the sample index (for a time column with repeated values, or none)");
+  app.add_option("--e-w-V", options.e_w_V, "a constant source voltage E_W, in (0, 200] V, for a log without an E_W column");
   app.add_option("--closed-loop-s", options.pipeline.closed_loop_duration_s,
                  "simulated seconds of the closed-loop verification")
       ->capture_default_str()
@@ -59,6 +64,9 @@ inline int RunPipelineCommand(PipelineCommandOptions options) {
   if (!options.known.empty()) options.pipeline.known = ParseKnownValues(options.known);
   if (!options.columns.empty()) options.pipeline.log_options.ParseColumnsFlag(options.columns);
   if (!options.units.empty()) options.pipeline.log_options.ParseUnitsFlag(options.units);
+  options.pipeline.log_options.rate_Hz = options.rate_Hz;
+  options.pipeline.log_options.constant_source_voltage_V = options.e_w_V;
+  options.pipeline.log_options.check_welding_ranges = true;
   const PipelineSummary summary = RunPipeline(options.pipeline, std::cerr);
   if (!summary.ok()) {
     const PipelineStep& failed = summary.steps.back();

@@ -224,14 +224,18 @@ void ComputeFit(const PhaseModel& model, const FitPoint& point,
   ResidualCorrelation& rc = result->residuals;
   rc.band99 = n_i ? kZ99 / std::sqrt(static_cast<double>(n_i)) : 0.0;
   rc.autocorrelation.clear();
+  rc.autocorrelation_white_mean.clear();
   rc.autocorrelation_outside = 0;
   const double free_residuals = static_cast<double>(n_i) - nuisance;
   for (int lag = 1; lag <= max_lag; ++lag) {
     const auto l = static_cast<std::size_t>(lag);
     const double bias = free_residuals > 0 ? bias_num[l] / free_residuals : 0.0;
-    const double value = sum_ee > 0 ? auto_num[l] / sum_ee - bias : 0.0;
+    // r(k) itself, |r| <= 1 (Cauchy-Schwarz); white noise's expected
+    // value b(k) is taken out only for the test, never from r.
+    const double value = sum_ee > 0 ? auto_num[l] / sum_ee : 0.0;
     rc.autocorrelation.push_back(value);
-    rc.autocorrelation_outside += std::abs(value) > rc.band99;
+    rc.autocorrelation_white_mean.push_back(bias);
+    rc.autocorrelation_outside += std::abs(value - bias) > rc.band99;
   }
   rc.white = rc.autocorrelation_outside <= 1;
   rc.input_cross_correlation.clear();
@@ -310,10 +314,13 @@ std::vector<std::string> IdentificationWarnings(
   for (const ParameterEstimate& estimate : result.parameters) {
     const std::string head = estimate.name + " (" + Meaning(estimate.name) + ")";
     if (estimate.at_bound) {
+      // No experiment settles a value the data push out of the physical
+      // range: that points at the data or the known values (the verdict).
       warnings.push_back(head + " ran to the edge of its physical range (" +
                          FormatDouble("%.3g", estimate.value) +
-                         "): these logs do not determine it, and the value is "
-                         "no estimate. " + remedy());
+                         "): no value inside it fits these logs better, and the value is "
+                         "no estimate; a bound reached points at the logs or the known "
+                         "values (units, a channel's sign) rather than at the experiment.");
     } else if (std::isnan(estimate.relative_std_error)) {
       warnings.push_back(head + " is not determined by these logs at all. " +
                          remedy());
@@ -342,7 +349,7 @@ std::vector<std::string> IdentificationWarnings(
         warnings.push_back(pair + ", yet each is determined to within " +
                            Percent(first.relative_std_error) + " % and " +
                            Percent(second.relative_std_error) +
-                           " %: the model is usable, but the two are not independent "
+                           " %: each is well determined, but the two are not independent "
                            "findings about the process. " + remedy());
       } else {
         warnings.push_back(pair + ": these " + phase + "s determine a combination of "

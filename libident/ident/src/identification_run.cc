@@ -152,6 +152,14 @@ IdentificationResult RunIdentification(const IdentificationRequest& request) {
   if (!result.identification.IsUsable()) {
     throw UnusableResult(result.identification.UnusableReason());
   }
+  FitVerdict& verdict = result.identification.verdict;
+  if (!verdict.usable) {
+    if (!request.accept_poor_fit) {
+      throw UnusableResult("the fit must not be used: " + verdict.Text() +
+                           " (no model written; --accept-poor-fit writes it with this verdict)");
+    }
+    verdict.accepted = true;
+  }
   for (const std::string& path : request.validate_paths) {
     const WeldLog log = ReadWeldLog(path, read);
     result.validations.push_back(
@@ -214,6 +222,21 @@ std::string IdentificationSummaryText(const IdentificationResult& result) {
     }
     for (const std::string& warning : phase->warnings) out << "  warning: " << warning << "\n";
   }
+  for (const LogAgreement& a : id.agreement) {
+    out << "agreement of " << a.path << " with the joint model: ";
+    if (!a.fitted_alone) {
+      out << "not tested (it does not fit alone)\n";
+      continue;
+    }
+    for (const PhaseAgreement* p : {&a.short_circuit, &a.arc}) {
+      out << (p == &a.short_circuit ? "short circuit" : "; arc") << " MSE "
+          << FormatDouble("%.4g", p->mse_joint_A2) << " A^2 (alone "
+          << FormatDouble("%.4g", p->mse_own_A2) << "), LR " << FormatDouble("%.3g", p->lr_statistic)
+          << ", p = " << FormatDouble("%.2g", p->p_value);
+    }
+    out << (a.agrees() ? ": agrees\n" : ": DISAGREES\n");
+  }
+  if (!id.verdict.usable) out << "verdict: NOT USABLE (accepted): " << id.verdict.Text() << "\n";
   out << "both phases: MSE " << FormatDouble("%.4g", id.mse_current_A2) << " A^2 and "
       << FormatDouble("%.4g", id.mse_voltage_V2) << " V^2 (the paper's model on its data: "
       << kPaperMseCurrent_A2 << " A^2 and " << kPaperMseVoltage_V2 << " V^2)\n";

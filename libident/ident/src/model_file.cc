@@ -86,6 +86,7 @@ Json PhaseJson(const PhaseIdentification& phase) {
   const ResidualCorrelation& rc = phase.residuals;
   Json residuals;
   residuals["autocorrelation"] = Numbers(rc.autocorrelation);
+  residuals["autocorrelation_white_mean"] = Numbers(rc.autocorrelation_white_mean);
   residuals["band99"] = Number(rc.band99);
   residuals["autocorrelation_outside"] = rc.autocorrelation_outside;
   residuals["white"] = rc.white;
@@ -172,6 +173,31 @@ nlohmann::ordered_json ModelFileJson(const ModelIdentification& result,
     validation.push_back(entry);
   }
   json["validation"] = validation;
+  const FitVerdict& verdict = result.verdict;
+  json["verdict"] = {{"usable", verdict.usable},
+                     {"accepted", verdict.accepted},
+                     {"reasons", verdict.reasons},
+                     {"causes", verdict.causes},
+                     {"noise_sd_current_A", {{"short_circuit", Number(verdict.noise_sd_current_sc_A)},
+                                             {"arc", Number(verdict.noise_sd_current_arc_A)}}},
+                     {"L_from_logs_H", std::isfinite(verdict.L_from_logs_H)
+                                           ? Json(verdict.L_from_logs_H) : Json(nullptr)}};
+  Json agreement = Json::array();
+  for (const LogAgreement& a : result.agreement) {
+    Json entry = {{"path", a.path}, {"fitted_alone", a.fitted_alone}, {"agrees", a.agrees()}};
+    for (const PhaseAgreement* p : {&a.short_circuit, &a.arc}) {
+      entry[p == &a.short_circuit ? "short_circuit" : "arc"] = {
+          {"samples", p->samples},
+          {"mse_own_A2", Number(p->mse_own_A2)},
+          {"mse_joint_A2", Number(p->mse_joint_A2)},
+          {"lr_statistic", Number(p->lr_statistic)},
+          {"dof", p->dof},
+          {"p_value", Number(p->p_value)},
+          {"agrees", p->agrees}};
+    }
+    agreement.push_back(entry);
+  }
+  json["statistics"] = {{"log_agreement", agreement}};
   return json;
 }
 

@@ -7,6 +7,7 @@
 #include "gmaw/core/errors.h"
 #include "gmaw/ident/identification_sensitivity.h"
 #include "gmaw/core/number_text.h"
+#include "fit_verdict.h"
 #include "ident_problem.h"
 #include "ident_statistics.h"
 
@@ -44,18 +45,31 @@ void RequireBothPhases(const WeldLog& log, const IdentificationSource& source,
   const auto [lo, hi] = std::minmax_element(log.u_arc_V.begin(), log.u_arc_V.end());
   const std::string range = "the joint voltage ranges from " + Volts(*lo) +
                             " to " + Volts(*hi);
+  // The channels' faults that show here, before any fit: a joint voltage
+  // that is all negative (inverted), or one that never falls to the
+  // threshold while the E_W column does (the two swapped).
+  std::string hint;
+  if (*hi <= 0) {
+    hint = "; the joint-voltage channel looks inverted (a DC weld's is positive)";
+  } else if (source.short_circuits == 0 && log.has_source_voltage()) {
+    const auto [ew_lo, ew_hi] = std::minmax_element(log.e_w_V.begin(), log.e_w_V.end());
+    if (*ew_lo < segmentation.threshold_V && *lo >= segmentation.threshold_V) {
+      hint = "; the E_W column falls to " + Volts(*ew_lo) +
+             ": are E_W and u_arc swapped (--columns ew=NAME,uarc=NAME)?";
+    }
+  }
   if (source.short_circuits == 0) {
     throw InputError(
         log.path + ": no complete short circuit found: a short circuit is "
         "where the joint voltage falls below the threshold of " +
         Volts(segmentation.threshold_V) + ", and " + range +
-        " (set the threshold with --threshold-V)");
+        " (set the threshold with --threshold-V)" + hint);
   }
   throw InputError(
       log.path + ": no complete arc found: an arc is where the joint voltage "
       "rises above the threshold plus hysteresis, " +
       Volts(segmentation.threshold_V + segmentation.hysteresis_V) + ", and " +
-      range + " (set the threshold with --threshold-V)");
+      range + " (set the threshold with --threshold-V)" + hint);
 }
 
 void CheckInputs(const SourceParameters& known, const IdentificationOptions& options) {
@@ -115,6 +129,14 @@ ModelIdentification IdentifyModel(const std::vector<WeldLog>& logs,
   result.mse_current_A2 = Pooled(sc.mse_current_A2, sc.samples, arc.mse_current_A2, arc.samples);
   result.mse_voltage_V2 = Pooled(sc.mse_voltage_V2, sc.voltage_samples,
                                  arc.mse_voltage_V2, arc.voltage_samples);
+  if (result.IsUsable()) {
+    if (logs.size() > 1) {
+      result.agreement = ident_internal::CompareLogs(
+          logs, result, options,
+          [&](const WeldLog& log) { return IdentifyModel({log}, known, options); });
+    }
+    result.verdict = ident_internal::JudgeFit(logs, result, options);
+  }
   result.elapsed_s = std::chrono::duration<double>(
                          std::chrono::steady_clock::now() - started).count();
   return result;

@@ -73,7 +73,8 @@ CircuitModel ReadCircuitModel(const std::string& path) {
   model.arc.E_ac_V = read(arc, "E_ac_V", 0, r.E_ac_max_V, "V");
   // Every key gmaw-ident writes (ident/model_file.h) and "description".
   RejectUnknownKeys(root, {"schema", "description", "known", "short_circuit", "arc", "fit",
-                           "identification", "sources", "validation"});
+                           "identification", "sources", "validation", "verdict",
+                           "statistics"});
   RejectUnknownKeys(known, {"L_H", "RL_ohm"});
   for (const char* phase : {"short_circuit", "arc"}) {
     RejectUnknownKeys(root.At(phase),

@@ -22,6 +22,9 @@ struct IdentificationRequest {
   std::string model_path;                  // model.json to write
   std::vector<std::string> validate_paths;  // scored, not fitted
   std::string report_path;                 // "" for no report
+  // Write the model even when its verdict is unusable (model.json's
+  // "verdict" records it); otherwise such a fit is UnusableResult.
+  bool accept_poor_fit = false;
 };
 
 struct IdentificationResult {
@@ -32,7 +35,9 @@ struct IdentificationResult {
 // Throws InputError for a log that cannot be read or lacks a phase, for
 // non-physical known values, or an output that cannot be written; throws
 // UnusableResult naming the phase and the reason (Ceres' own message when
-// it did not converge) when a phase is not usable. Either way no output is
+// it did not converge) when a phase is not usable, and when the fit's
+// verdict is unusable (model_identification.h, FitVerdict: the reasons and
+// the likely cause) unless accept_poor_fit. Either way no output is
 // written: the model and the report are both made before either is.
 IdentificationResult RunIdentification(const IdentificationRequest& request);
 

@@ -95,9 +95,14 @@ struct FitStatistics {
 // Residual whiteness and residual-input independence (Ljung, ch. 16),
 // computed within segments only.
 struct ResidualCorrelation {
-  // r(k) = sum e[n] e[n+k] / sum e[n]^2, k = 1..max_lag.
+  // r(k) = sum e[n] e[n+k] / sum e[n]^2, k = 1..max_lag (sums within
+  // segments), so |r(k)| <= 1.
   std::vector<double> autocorrelation;
-  // The 99 % band of a white sequence: +/- 2.576 / sqrt(N).
+  // b(k): the mean of r(k) for white noise once each segment's initial
+  // current is fitted (about -1 / segment length). The test is on
+  // r(k) - b(k).
+  std::vector<double> autocorrelation_white_mean;
+  // The 99 % band of a white sequence about b(k): +/- 2.576 / sqrt(N).
   double band99 = 0;
   int autocorrelation_outside = 0;
   // White: at most one lag outside the band (a white sequence has two or
