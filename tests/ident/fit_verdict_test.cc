@@ -108,6 +108,14 @@ TEST(FitVerdict, SwappedOrInvertedVoltageChannelsAreNamedBeforeAnyFit) {
   } catch (const InputError& error) {
     EXPECT_THAT(error.what(), HasSubstr("are E_W and u_arc swapped"));
   }
+  WeldLog crossed = Log();
+  std::swap(crossed.i_w_A, crossed.u_arc_V);
+  try {
+    Identify({crossed});
+    ADD_FAILURE() << "a log with the current and u_arc swapped was identified";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("are the current and u_arc swapped"));
+  }
   WeldLog inverted = Log();
   for (double& u : inverted.u_arc_V) u = -u;
   try {
@@ -157,13 +165,18 @@ CircuitModel WithArcVoltage(double E_ac_V) {
 }
 
 TEST(FitVerdict, LogsAtThreeSetPointsFittedAsOneAreRefusedNamingThoseThatDisagree) {
-  const std::vector<WeldLog> logs = {Log(61, WithArcVoltage(8)), Log(62, WithArcVoltage(11)),
-                                     Log(63, WithArcVoltage(14))};
+  std::vector<WeldLog> logs = {Log(61, WithArcVoltage(8)), Log(62, WithArcVoltage(11)),
+                               Log(63, WithArcVoltage(14))};
+  logs[0].path = "wire-feed-4.csv";
+  logs[1].path = "wire-feed-6.csv";
+  logs[2].path = "wire-feed-8.csv";
   const ModelIdentification id = Identify(logs);
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   ASSERT_EQ(id.agreement.size(), 3u);
   EXPECT_FALSE(id.verdict.usable);
   EXPECT_THAT(id.verdict.Text(), AllOf(HasSubstr("the logs do not share one model"),
+                                       HasSubstr("wire-feed-4.csv (arc MSE"),
+                                       HasSubstr("wire-feed-8.csv (arc MSE"),
                                        HasSubstr("one model per set-point")));
   EXPECT_FALSE(id.agreement[0].arc.agrees);
   EXPECT_FALSE(id.agreement[2].arc.agrees);

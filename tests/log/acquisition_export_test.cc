@@ -14,6 +14,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "fuzz/weld_log_fuzz_check.h"
 #include "gmaw/core/errors.h"
 #include "gmaw/log/weld_log.h"
 #include "testing/synthetic_weld_log.h"
@@ -106,6 +107,17 @@ TEST(AcquisitionExport, AnOscilloscopesExportWithItsSettingsBeforeTheHeaderReads
   ExpectSameSamples(log);
   EXPECT_THAT(log.metadata, Contains(Pair("Model", "MDO3024")));
   EXPECT_THAT(log.metadata, Contains(Pair("Sample Interval", "1e-05")));
+}
+
+TEST(AcquisitionExport, AnInstrumentsHeaderReadInPiecesGivesWhatItGivesReadWhole) {
+  // The header is found only once the row after it has arrived: read in
+  // pieces of 1 to 16 bytes, the reader must wait for it, not guess.
+  const std::string rows = Rows(',', false, 1.0, 1.0).substr(0, 2000);
+  const std::string text = "Model,MDO3024\nSample Interval,1e-05\n\n\"Waveform Data\"\n"
+                           "Time [s],Current [A],Voltage [V]\n" +
+                           rows.substr(0, rows.rfind('\n') + 1);
+  EXPECT_EQ(fuzz::CheckWeldLogBytes(text, {}), "");
+  EXPECT_EQ(fuzz::CheckWeldLogBytes("\xEF\xBB\xBF" + text, {}), "");
 }
 
 TEST(AcquisitionExport, AGermanRecordersQuotedExportInMillisecondsReadsToTheSameSamples) {

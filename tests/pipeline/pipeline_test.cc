@@ -117,6 +117,22 @@ TEST(PipelineFailures, ALogWithoutESubWIsMeasuredAndStopsAtIdentificationSayingS
   earlier.ExpectUntouched();
 }
 
+TEST(PipelineFailures, AnUnusableFitStopsAtIdentificationWithExit3SayingWhyAndChangesNothing) {
+  ScratchDir scratch;
+  const EarlierRun earlier(scratch.path());
+  PipelineOptions options =
+      earlier.Options((kSourceDir / "data" / "openloop-paper.csv").string());
+  options.known->L_H = 0.18;  // 0.18 mH typed as H
+  std::ostringstream progress;
+  const PipelineSummary summary = RunPipeline(options, progress);
+  EXPECT_EQ(summary.exit_status, kExitUnusableResult);
+  ASSERT_FALSE(summary.steps.empty());
+  EXPECT_EQ(summary.steps.back().name, "identify");
+  EXPECT_NE(summary.steps.back().message.find("mH typed as H"), std::string::npos)
+      << summary.steps.back().message;
+  earlier.ExpectUntouched();
+}
+
 TEST(PipelineFailures, ALogWithoutShortCircuitsStopsAtIdentificationWithExit2) {
   ScratchDir scratch;
   const EarlierRun earlier(scratch.path());

@@ -212,5 +212,55 @@ TEST_F(GmawIdentTool, AnExportInAnotherDialectGivesTheSameModel) {
   EXPECT_NEAR(b.short_circuit.C_F / a.short_circuit.C_F, 1.0, kSame);
 }
 
+TEST_F(GmawIdentTool, LInMillihenriesTypedAsHenriesIsExit3WithoutAModelUnlessAccepted) {
+  const std::string known = "--known L_H=0.18,RL_ohm=0.016";
+  const Outcome refused = Run("'" + kLog + "' " + known + " -o '" + Path("m.json") + "'");
+  EXPECT_EQ(refused.status, 3) << refused.output;
+  EXPECT_THAT(refused.output, HasSubstr("mH typed as H"));
+  EXPECT_FALSE(std::filesystem::exists(Path("m.json")));
+  const Outcome accepted =
+      Run("'" + kLog + "' " + known + " -o '" + Path("m.json") + "' --accept-poor-fit");
+  ASSERT_EQ(accepted.status, 0) << accepted.output;
+  const std::string model = ReadFile(Path("m.json"));
+  EXPECT_THAT(model, HasSubstr("\"usable\": false"));
+  EXPECT_THAT(model, HasSubstr("\"accepted\": true"));
+}
+
+// A welding monitor's export of the same weld: U and I only, time printed
+// with three digits (it repeats at 50 kHz), its own names.
+TEST_F(GmawIdentTool, AMonitorsExportWithTheRateAndTheSourceVoltageGivenGivesTheSameModel) {
+  const std::string log = SimulatedLog("log.csv", 0.5);
+  const WeldLog weld = ReadWeldLog(log);
+  std::string text = "Device,Monitor\n\nTime [s],U [V],I [A]\n";
+  char row[128];
+  for (std::size_t k = 0; k < weld.size(); ++k) {
+    std::snprintf(row, sizeof row, "%.2e,%.17g,%.17g\n", weld.time_s[k], weld.u_arc_V[k],
+                  weld.i_w_A[k]);
+    text += row;
+  }
+  WriteFileAtomically(Path("monitor.csv"), text);
+  ASSERT_EQ(Run("'" + log + "' " + kKnown + " -o '" + Path("a.json") + "' --quiet").status, 0);
+  const Outcome without_rate =
+      Run("'" + Path("monitor.csv") + "' " + kKnown + " -o '" + Path("b.json") + "' --e-w-V 21.1");
+  EXPECT_EQ(without_rate.status, 2);
+  EXPECT_THAT(without_rate.output, HasSubstr("--rate-Hz"));
+  const Outcome outcome = Run("'" + Path("monitor.csv") + "' " + kKnown + " -o '" +
+                              Path("b.json") + "' --quiet --rate-Hz 50000 --e-w-V 21.1");
+  ASSERT_EQ(outcome.status, 0) << outcome.output;
+  const CircuitModel a = ReadCircuitModel(Path("a.json"));
+  const CircuitModel b = ReadCircuitModel(Path("b.json"));
+  // The rebuilt time is k / rate to the last bit of the simulator's.
+  constexpr double kSame = 1e-9;
+  EXPECT_NEAR(b.arc.E_ac_V / a.arc.E_ac_V, 1.0, kSame);
+  EXPECT_NEAR(b.short_circuit.R1_ohm / a.short_circuit.R1_ohm, 1.0, kSame);
+}
+
+TEST_F(GmawIdentTool, UnitsThatContradictTheHeaderAreBadInput) {
+  const Outcome outcome = Run("'" + kLog + "' " + kKnown + " -o '" + Path("m.json") +
+                              "' --units time=ms");
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_THAT(outcome.output, HasSubstr("'t_s' is in s by its name, but --units time=ms"));
+}
+
 }  // namespace
 }  // namespace gmaw

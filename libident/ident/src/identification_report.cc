@@ -229,6 +229,30 @@ HtmlReport IdentificationReport(const IdentificationResult& result,
                        "are not in the criterion), and their autocorrelation per phase");
     }
   }
+  if (!id.verdict.usable) {
+    report.AddWarning("This fit must not be used (written with --accept-poor-fit): " +
+                      id.verdict.Text());
+  }
+  if (!id.agreement.empty()) {
+    report.AddHeading("Do the logs share one model?");
+    report.AddParagraph(
+        "Each log fitted alone and the joint model scored on it, per phase: LR = N "
+        "ln(MSE joint / MSE alone), chi-square with as many degrees of freedom as the "
+        "phase has parameters. A log disagrees when p < 0.001 and the joint model leaves "
+        "more than twice the log's own residual power.");
+    std::vector<std::vector<std::string>> rows;
+    for (const LogAgreement& a : id.agreement) {
+      for (const PhaseAgreement* p : {&a.short_circuit, &a.arc}) {
+        rows.push_back({a.path, p == &a.short_circuit ? "short circuit" : "arc",
+                        a.fitted_alone ? Num(p->mse_own_A2) : "-", Num(p->mse_joint_A2),
+                        Num(p->lr_statistic, "%.3g"), Num(p->p_value, "%.2g"),
+                        !a.fitted_alone ? "not tested" : p->agrees ? "agrees" : "DISAGREES"});
+      }
+    }
+    report.AddTable({"log", "phase", "MSE alone (A^2)", "MSE joint (A^2)", "LR", "p",
+                     "verdict"},
+                    rows, "");
+  }
   PhaseSection(report, id.short_circuit);
   PhaseSection(report, id.arc);
   if (!result.validations.empty()) {

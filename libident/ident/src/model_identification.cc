@@ -53,9 +53,14 @@ void RequireBothPhases(const WeldLog& log, const IdentificationSource& source,
     hint = "; the joint-voltage channel looks inverted (a DC weld's is positive)";
   } else if (source.short_circuits == 0 && log.has_source_voltage()) {
     const auto [ew_lo, ew_hi] = std::minmax_element(log.e_w_V.begin(), log.e_w_V.end());
+    const auto i_lo = std::min_element(log.i_w_A.begin(), log.i_w_A.end());
     if (*ew_lo < segmentation.threshold_V && *lo >= segmentation.threshold_V) {
       hint = "; the E_W column falls to " + Volts(*ew_lo) +
              ": are E_W and u_arc swapped (--columns ew=NAME,uarc=NAME)?";
+    } else if (*i_lo < segmentation.threshold_V && *lo >= segmentation.threshold_V) {
+      hint = "; the current column falls to " + FormatDouble("%.3g", *i_lo) +
+             ", as a joint voltage does: are the current and u_arc swapped "
+             "(--columns iw=NAME,uarc=NAME)?";
     }
   }
   if (source.short_circuits == 0) {
