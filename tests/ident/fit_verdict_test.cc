@@ -158,6 +158,31 @@ TEST(FitVerdict, AValueAtItsBoundIsNotFollowedByTheExperimentThatWouldSettleIt) 
   }
 }
 
+TEST(FitVerdict, AKnownSourceResistanceFarFromTheLogsIsRefusedAndNamed) {
+  SourceParameters known;
+  known.RL_ohm = 0.2;  // the truth is 16 mOhm
+  const ModelIdentification id = Identify({Log()}, known);
+  ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
+  EXPECT_FALSE(id.verdict.usable);
+  EXPECT_THAT(Causes(id), HasSubstr("the known RL_ohm = 0.2 ohm differs"));
+  // R_L from the logs alone: within 2 mOhm of the simulator's 16 mOhm.
+  EXPECT_NEAR(id.verdict.RL_from_logs_ohm, SourceParameters{}.RL_ohm, 2e-3);
+}
+
+TEST(FitVerdict, AWellDeterminedParameterHeldAtItsBoundMakesTheFitUnusable) {
+  const std::vector<WeldLog> logs = {Log()};
+  ModelIdentification id = Identify(logs);
+  ASSERT_TRUE(JudgeIdentification(logs, id, {}).usable);
+  ParameterEstimate& E_ac = id.arc.parameters[1];
+  E_ac.at_bound = true;
+  EXPECT_THAT(JudgeIdentification(logs, id, {}).Text(),
+              HasSubstr("arc: E_ac_V ran to the bound of its physical range"));
+  // Poorly determined at its bound, it is a warning about the experiment,
+  // not a verdict.
+  E_ac.relative_std_error = 2 * IdentificationOptions{}.max_relative_std_error;
+  EXPECT_TRUE(JudgeIdentification(logs, id, {}).usable);
+}
+
 CircuitModel WithArcVoltage(double E_ac_V) {
   CircuitModel model = testing::PaperCircuit();
   model.arc.E_ac_V = E_ac_V;

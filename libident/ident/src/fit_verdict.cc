@@ -72,10 +72,16 @@ double Mean(const std::vector<double>& x) {
   return x.empty() ? 0.0 : sum / static_cast<double>(x.size());
 }
 
-// L from the source's equation over every sample, by least squares over
-// windows of about 0.5 ms: L (i[n+w] - i[n]) = sum (E_W - R_L i - u) dt.
-double InductanceFromLogs_H(const std::vector<WeldLog>& logs, double RL_ohm) {
-  double sxx = 0, sxy = 0;
+// L and R_L from the source's equation over every sample, by least
+// squares over windows of about 0.5 ms:
+//   sum (E_W - u) dt = L (i[n+w] - i[n]) + R_L sum i dt.
+struct SourceFromLogs {
+  double L_H = std::nan("");
+  double RL_ohm = std::nan("");
+};
+
+SourceFromLogs SourceFromTheLogs(const std::vector<WeldLog>& logs) {
+  double sxx = 0, sxz = 0, szz = 0, sxy = 0, szy = 0;
   for (const WeldLog& log : logs) {
     const std::size_t n = log.size();
     if (n < 3) continue;
@@ -85,17 +91,26 @@ double InductanceFromLogs_H(const std::vector<WeldLog>& logs, double RL_ohm) {
     const std::size_t w = std::max<std::size_t>(
         2, static_cast<std::size_t>(std::lround(0.5e-3 / step_s)));
     for (std::size_t a = 0; a + w < n; a += w) {
-      double y = 0;
+      double y = 0, z = 0;
       for (std::size_t m = a; m < a + w; ++m) {
-        y += (log.e_w_V[m] - RL_ohm * log.i_w_A[m] - log.u_arc_V[m]) *
-             (log.time_s[m + 1] - log.time_s[m]);
+        const double dt = log.time_s[m + 1] - log.time_s[m];
+        y += (log.e_w_V[m] - log.u_arc_V[m]) * dt;
+        z += log.i_w_A[m] * dt;
       }
       const double x = log.i_w_A[a + w] - log.i_w_A[a];
       sxx += x * x;
+      sxz += x * z;
+      szz += z * z;
       sxy += x * y;
+      szy += z * y;
     }
   }
-  return sxx > 0 ? sxy / sxx : std::nan("");
+  SourceFromLogs source;
+  const double det = sxx * szz - sxz * sxz;
+  if (!(det > 1e-12 * sxx * szz)) return source;
+  source.L_H = (szz * sxy - sxz * szy) / det;
+  source.RL_ohm = (sxx * szy - sxz * sxy) / det;
+  return source;
 }
 
 // The fraction of joint-voltage samples within a window of 5 % of their
@@ -231,7 +246,9 @@ FitVerdict JudgeFit(const std::vector<WeldLog>& logs, const ModelIdentification&
         "identify one model per set-point, one gmaw-ident per log");
   }
   verdict.usable = verdict.reasons.empty();
-  verdict.L_from_logs_H = InductanceFromLogs_H(logs, id.model.known.RL_ohm);
+  const SourceFromLogs source = SourceFromTheLogs(logs);
+  verdict.L_from_logs_H = source.L_H;
+  verdict.RL_from_logs_ohm = source.RL_ohm;
   if (verdict.usable) return verdict;
 
   // The diagnosis.
@@ -249,7 +266,7 @@ FitVerdict JudgeFit(const std::vector<WeldLog>& logs, const ModelIdentification&
     }
   }
   const double mean_sc_s = sc_count ? sc_duration_s / static_cast<double>(sc_count) : 0.0;
-  const double L_data = verdict.L_from_logs_H;
+  const double L_data = verdict.L_from_logs_H;  // NaN when the logs do not show it
   const double L_known = id.model.known.L_H;
   std::vector<std::string>& causes = verdict.causes;
   if (Median(i) < 0) {
@@ -288,6 +305,17 @@ FitVerdict JudgeFit(const std::vector<WeldLog>& logs, const ModelIdentification&
                        " times below the " + G(L_data) + " H the logs show: is it in the "
                        "wrong unit?");
     }
+  }
+  // R_L: its own estimate is good to a few milliohms; a known value off
+  // by half of itself and 5 mOhm is a wrong cable or a unit.
+  const double RL_known = id.model.known.RL_ohm;
+  const double RL_data = verdict.RL_from_logs_ohm;
+  constexpr double kRlSlack_ohm = 5e-3;
+  if (std::isfinite(RL_data) && RL_data > 0 &&
+      std::abs(RL_known - RL_data) > std::max(kRlSlack_ohm, 0.5 * std::max(RL_known, RL_data))) {
+    causes.push_back("the known RL_ohm = " + G(RL_known) + " ohm differs from the " + G(RL_data) +
+                     " ohm the logs show (E_W - u_arc = L di/dt + R_L i): is it the source's "
+                     "and its cable's resistance, in ohm?");
   }
   const ThresholdCheck threshold = CheckThreshold(logs, options.segmentation.threshold_V);
   constexpr double kBandFactor = 4.0;  // a band holds several times the valley's samples

@@ -181,7 +181,9 @@ nlohmann::ordered_json ModelFileJson(const ModelIdentification& result,
                      {"noise_sd_current_A", {{"short_circuit", Number(verdict.noise_sd_current_sc_A)},
                                              {"arc", Number(verdict.noise_sd_current_arc_A)}}},
                      {"L_from_logs_H", std::isfinite(verdict.L_from_logs_H)
-                                           ? Json(verdict.L_from_logs_H) : Json(nullptr)}};
+                                           ? Json(verdict.L_from_logs_H) : Json(nullptr)},
+                     {"RL_from_logs_ohm", std::isfinite(verdict.RL_from_logs_ohm)
+                                              ? Json(verdict.RL_from_logs_ohm) : Json(nullptr)}};
   Json agreement = Json::array();
   for (const LogAgreement& a : result.agreement) {
     Json entry = {{"path", a.path}, {"fitted_alone", a.fitted_alone}, {"agrees", a.agrees()}};

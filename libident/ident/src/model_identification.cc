@@ -105,6 +105,16 @@ std::string ModelIdentification::UnusableReason() const {
   return "";
 }
 
+FitVerdict JudgeIdentification(const std::vector<WeldLog>& logs, const ModelIdentification& id,
+                               const IdentificationOptions& options) {
+  if (logs.size() != id.segments.size()) {
+    throw std::invalid_argument("JudgeIdentification: " + std::to_string(logs.size()) +
+                                " logs for " + std::to_string(id.segments.size()) +
+                                " segmented ones");
+  }
+  return ident_internal::JudgeFit(logs, id, options);
+}
+
 ModelIdentification IdentifyModel(const std::vector<WeldLog>& logs,
                                   const SourceParameters& known,
                                   const IdentificationOptions& options) {
@@ -140,7 +150,7 @@ ModelIdentification IdentifyModel(const std::vector<WeldLog>& logs,
           logs, result, options,
           [&](const WeldLog& log) { return IdentifyModel({log}, known, options); });
     }
-    result.verdict = ident_internal::JudgeFit(logs, result, options);
+    result.verdict = JudgeIdentification(logs, result, options);
   }
   result.elapsed_s = std::chrono::duration<double>(
                          std::chrono::steady_clock::now() - started).count();

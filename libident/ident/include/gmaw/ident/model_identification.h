@@ -76,8 +76,9 @@ constexpr double kAgreementMseRatio = 2.0;
 // every sample (no model of the load), against the known L (mH typed as H,
 // or the time in ms read as s when the phases last seconds); a negative L
 // or a negative median of a channel (inverted current or voltage), a mean
-// E_W below the mean joint voltage (E_W and u_arc swapped); a phase
-// threshold inside one of the joint voltage's two bands.
+// E_W below the mean joint voltage (E_W and u_arc swapped); a known R_L
+// far from the logs' own; a phase threshold inside one of the joint
+// voltage's two bands.
 constexpr double kUnusableNrmse_pct = 50.0;
 constexpr double kNoiseFloorFactor = 3.0;
 constexpr double kSlowResidual = 0.8;
@@ -89,7 +90,10 @@ struct FitVerdict {
   std::vector<std::string> causes;   // the likely causes
   double noise_sd_current_sc_A = 0;  // the noise floor per phase
   double noise_sd_current_arc_A = 0;
-  double L_from_logs_H = 0;  // NaN when the logs do not show it
+  // L and R_L from the source's own equation over every sample; NaN when
+  // the logs do not show them.
+  double L_from_logs_H = 0;
+  double RL_from_logs_ohm = 0;
   // "reasons. Likely cause: ..." for the message of exit 3.
   std::string Text() const;
 };
@@ -119,6 +123,12 @@ struct ModelIdentification {
   // Why not, naming the phase ("short circuit: ..."); empty when usable.
   std::string UnusableReason() const;
 };
+
+// The verdict on `id` (its agreement already filled when several logs
+// were fitted), with the diagnosis when it is unusable. IdentifyModel
+// sets it; exposed so that the rule can be applied to any identification.
+FitVerdict JudgeIdentification(const std::vector<WeldLog>& logs, const ModelIdentification& id,
+                               const IdentificationOptions& options);
 
 // Segments every log and identifies both phases. Throws InputError naming
 // the log when it has no complete short circuit or no complete arc (with
