@@ -41,12 +41,24 @@ double ChiSquareSurvival(double x, int dof) {
 // differences (6 sigma^2 for white noise; median of chi^2_1 = 0.4549).
 double NoiseFloor_A(const std::vector<WeldLog>& logs,
                     const std::vector<std::vector<PhaseSegment>>& segments, Phase phase) {
+  // Every stride-th sample, some 2 10^4 in all: the median of that many
+  // squares is within 2 % of the whole's (its standard error is about
+  // 1.25 / sqrt(n) of the median), at a small part of the cost.
+  constexpr std::size_t kSamples = 20000;
+  std::size_t available = 0;
+  for (std::size_t l = 0; l < logs.size(); ++l) {
+    for (const PhaseSegment& s : segments[l]) {
+      if (s.phase == phase && s.end > s.begin + 2) available += s.end - s.begin - 2;
+    }
+  }
+  const std::size_t stride = std::max<std::size_t>(1, available / kSamples);
   std::vector<double> squares;
+  squares.reserve(available / stride + segments.size() + 1);
   for (std::size_t l = 0; l < logs.size(); ++l) {
     const std::vector<double>& i = logs[l].i_w_A;
     for (const PhaseSegment& s : segments[l]) {
       if (s.phase != phase) continue;
-      for (std::size_t n = s.begin + 1; n + 1 < s.end && n + 1 < i.size(); ++n) {
+      for (std::size_t n = s.begin + 1; n + 1 < s.end && n + 1 < i.size(); n += stride) {
         const double d2 = i[n + 1] - 2 * i[n] + i[n - 1];
         squares.push_back(d2 * d2);
       }

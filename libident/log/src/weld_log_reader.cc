@@ -997,10 +997,14 @@ class Parser {
     return signal == LogSignal::kSourceVoltage ? "--e-w-V" : "time";
   }
 
-  double MaxMagnitude(LogSignal signal) {
-    double largest = 0;
-    for (const double x : Column(signal)) largest = std::max(largest, std::abs(x));
-    return largest;
+  // From the extremes the rows were read with (a positive unit factor
+  // scales them as it scales the column); a constant E_W is its value.
+  double MaxMagnitude(LogSignal signal) const {
+    for (std::size_t k = 0; k < kept_.size(); ++k) {
+      if (kept_[k].signal->signal != signal) continue;
+      return std::max(std::abs(low_[k]), std::abs(high_[k])) * kept_[k].factor;
+    }
+    return signal == LogSignal::kSourceVoltage ? std::abs(options_.constant_source_voltage_V) : 0.0;
   }
 
   double FactorOf(LogSignal signal) const {
