@@ -15,7 +15,8 @@
 //   E_W = 200 V x duty, duty in [0, 0.5]
 //   short circuit: Kp 4.25 V/A, ramp 0.6 A per sample
 //   arc:           Kp 1.55 V/A, ramp -0.2 A per sample, floor 130 A
-//   switching at U_arc = 14.4 V
+//   switching at U_arc = 14.4 V; re-ignition also after 3 samples above it;
+//   trip (E_W at its minimum, latched) after 2000 samples of short circuit or above 800 A
 
 #include <cstdint>
 
@@ -59,7 +60,10 @@ inline constexpr controller::ControllerConfig kControllerConfig = {
                  .gradient_a = 0x1.555556p-1f,
                  .gradient_b_per_s = 0x1.046aaap+15f,
                  .short_circuit_gradient_A_per_s = 0x1.d4cp+13f,
-                 .arc_gradient_A_per_s = 0x0p+0f},
+                 .arc_gradient_A_per_s = 0x0p+0f,
+                 .reignition_voltage_samples = 3u,
+                 .max_short_circuit_samples = 2000u,
+                 .trip_current_A = 0x1.9p+9f},
 };
 
 static_assert(controller::ControllerConfigIsValid(kControllerConfig),

@@ -1,7 +1,8 @@
 #pragma once
 // What the firmware does in one control period, between the ADC's
 // conversion-complete interrupt and the write of the next duty: ADC counts
-// to amperes and volts, the overcurrent trip, the switched current
+// to amperes and volts, the overcurrent trip (the board's and the
+// controller's), the switched current
 // controller (gmaw::controller, the code the host verified), and E_W to
 // TIM1's compare value.
 //
@@ -46,8 +47,9 @@ class ControlPath {
   }
 
   // One control period from the two conversions; the compare value for
-  // TIM1's CCR1. On an overcurrent it returns 0 and tripped() is true:
-  // the caller must then enter the safe state.
+  // TIM1's CCR1. On an overcurrent, or when the controller has tripped,
+  // it returns 0 and tripped() is true: the caller must then enter the
+  // safe state.
   std::uint32_t Step(std::uint32_t i_w_counts, std::uint32_t u_arc_counts) {
     const float i_w_A = (static_cast<float>(i_w_counts) - board_.i_w_offset_counts) *
                         board_.i_w_A_per_count;
@@ -61,6 +63,12 @@ class ControlPath {
     // E_W is within the controller's limits, at least E_min >= 0, so the
     // conversion below never sees a negative value.
     const float e_w_V = controller_.Step(i_w_A, u_arc_V);
+    // The controller's own trip (an overcurrent at its level, an overlong
+    // short circuit: phase_detector.h) leads to the same safe state.
+    if (controller_.tripped()) {
+      tripped_ = true;
+      return 0;
+    }
     const auto compare = static_cast<std::uint32_t>(e_w_V * compare_per_volt_ + 0.5f);
     return compare > max_compare_ ? max_compare_ : compare;
   }

@@ -116,6 +116,9 @@ std::string Describe(const ControlSpec& s) {
       << ", short_circuit_gradient_A_per_s = "
       << s.switching.short_circuit_gradient_A_per_s
       << ", arc_gradient_A_per_s = " << s.switching.arc_gradient_A_per_s
+      << ", reignition_voltage_samples = " << s.switching.reignition_voltage_samples
+      << ", max_short_circuit_s = " << s.switching.max_short_circuit_s
+      << ", trip_current_A = " << s.switching.trip_current_A
       << "}";
   return out.str();
 }
@@ -144,7 +147,9 @@ void ControlSpec::Validate() const {
       w.gradient_filter_time_s >= 0 &&
       finite(w.short_circuit_gradient_A_per_s) &&
       w.short_circuit_gradient_A_per_s > 0 &&
-      finite(w.arc_gradient_A_per_s) && w.arc_gradient_A_per_s <= 0;
+      finite(w.arc_gradient_A_per_s) && w.arc_gradient_A_per_s <= 0 &&
+      w.reignition_voltage_samples >= 0 && finite(w.max_short_circuit_s) &&
+      w.max_short_circuit_s >= 0 && finite(w.trip_current_A) && w.trip_current_A >= 0;
   if (!ok) {
     throw std::invalid_argument("ControlSpec is not usable: " + Describe(*this));
   }
@@ -225,8 +230,22 @@ ControlSpec ReadControlSpec(const JsonNode& root) {
       }
       NumberInRange(*g, -kSpecRanges.gradient_threshold_max_A_per_s, 0, "A/s");
     }
+    if (const auto n = switching->Find("reignition_voltage_samples")) {
+      w.reignition_voltage_samples =
+          static_cast<int>(n->IntegerIn(0, kSpecRanges.reignition_voltage_samples_max));
+    }
+    if (const auto limit = FindSi(*switching, "max_short_circuit_s")) {
+      w.max_short_circuit_s = limit->NonNegativeNumber();
+      NumberInRange(*limit, 0, kSpecRanges.max_short_circuit_max_s, "s");
+    }
+    if (const auto trip = FindSi(*switching, "trip_current_A")) {
+      w.trip_current_A = trip->NonNegativeNumber();
+      NumberInRange(*trip, 0, kSpecRanges.trip_current_max_A, "A");
+    }
     RejectUnknownKeys(*switching, {"u_arc_threshold_V", "gradient_filter_time_s",
-                                   "short_circuit_gradient_A_per_s", "arc_gradient_A_per_s"});
+                                   "short_circuit_gradient_A_per_s", "arc_gradient_A_per_s",
+                                   "reignition_voltage_samples", "max_short_circuit_s",
+                                   "trip_current_A"});
   }
   RejectUnknownKeys(root, {"schema", "description", "control_rate_Hz",
                            "computation_delay_samples", "e_w_limits_V", "short_circuit", "arc",
@@ -262,6 +281,9 @@ nlohmann::ordered_json ControlSpecToJson(const ControlSpec& spec) {
   switching["short_circuit_gradient_A_per_s"] =
       spec.switching.short_circuit_gradient_A_per_s;
   switching["arc_gradient_A_per_s"] = spec.switching.arc_gradient_A_per_s;
+  switching["reignition_voltage_samples"] = spec.switching.reignition_voltage_samples;
+  switching["max_short_circuit_s"] = spec.switching.max_short_circuit_s;
+  switching["trip_current_A"] = spec.switching.trip_current_A;
   return json;
 }
 

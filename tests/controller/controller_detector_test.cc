@@ -125,5 +125,103 @@ TEST(PhaseDetector, SlightlyPositiveGradientBelowThresholdIsNotSignificant) {
             -1);
 }
 
+// The guards (phase_detector.h): re-ignition seen from the voltage alone,
+// the trip on an overlong short circuit and on an overcurrent.
+
+// Into a short circuit from the arc: a falling arc current, then the low
+// voltage with a rising current up to the sample the detector follows.
+void EnterShortCircuit(PhaseDetector& detector, double* current_A) {
+  Feed(detector, current_A, -20000, kArcVoltage_V, 20);
+  for (int k = 0; k < 20 && detector.phase() == ControlPhase::kArc; ++k) {
+    Feed(detector, current_A, 60000, kShortCircuitVoltage_V, 1);
+  }
+  ASSERT_EQ(detector.phase(), ControlPhase::kShortCircuit);
+}
+
+TEST(PhaseDetectorGuards, SeesReIgnitionFromTheVoltageWhenTheCurrentKeepsRising) {
+  // A fast short-circuit loop holds the current's rise through the
+  // re-ignition: the gradient never turns negative, the voltage is back.
+  PhaseDetector detector = MakeDetector();
+  double current = 150;
+  EnterShortCircuit(detector, &current);
+  EXPECT_EQ(Feed(detector, &current, 60000, kArcVoltage_V, 10), 2)
+      << "the third consecutive sample above U_th (N_U = 3) ends the short circuit";
+  EXPECT_EQ(detector.phase(), ControlPhase::kArc);
+}
+
+TEST(PhaseDetectorGuards, WithoutTheVoltageRuleARisingCurrentHidesTheReIgnition) {
+  PhaseDetectorConfig config;
+  config.u_arc_threshold_V = 14.4f;
+  SetGradientFilter(config, kFilterTime_s, kSampleTime_s);
+  config.short_circuit_gradient_A_per_s = static_cast<float>(kShortCircuitGradient_A_per_s);
+  config.reignition_voltage_samples = 0;
+  PhaseDetector detector;
+  detector.Init(config);
+  double current = 150;
+  EnterShortCircuit(detector, &current);
+  EXPECT_EQ(Feed(detector, &current, 60000, kArcVoltage_V, 100), -1);
+  EXPECT_EQ(detector.phase(), ControlPhase::kShortCircuit);
+}
+
+TEST(PhaseDetectorGuards, ASpikeOfArcVoltageShorterThanNSamplesDoesNotEndAShortCircuit) {
+  PhaseDetector detector = MakeDetector();
+  double current = 150;
+  EnterShortCircuit(detector, &current);
+  for (int spike = 0; spike < 5; ++spike) {
+    EXPECT_EQ(Feed(detector, &current, 60000, kArcVoltage_V, 2), -1);
+    EXPECT_EQ(Feed(detector, &current, 60000, kShortCircuitVoltage_V, 3), -1);
+  }
+  EXPECT_EQ(detector.phase(), ControlPhase::kShortCircuit);
+}
+
+TEST(PhaseDetectorGuards, AShortCircuitLongerThanItsLimitTripsAndTheTripIsLatched) {
+  PhaseDetector detector = MakeDetector();
+  detector.Init([] {
+    PhaseDetectorConfig config;
+    config.u_arc_threshold_V = 14.4f;
+    SetGradientFilter(config, kFilterTime_s, kSampleTime_s);
+    config.short_circuit_gradient_A_per_s = static_cast<float>(kShortCircuitGradient_A_per_s);
+    config.max_short_circuit_samples = 50;
+    return config;
+  }());
+  double current = 150;
+  EnterShortCircuit(detector, &current);
+  // N_sc = 50 samples of short circuit after the detecting one are allowed,
+  // the 51st trips.
+  Feed(detector, &current, 0, kShortCircuitVoltage_V, 50);
+  EXPECT_FALSE(detector.tripped());
+  Feed(detector, &current, 0, kShortCircuitVoltage_V, 1);
+  EXPECT_TRUE(detector.tripped());
+  // Latched: the arc coming back does not clear it, a Reset does.
+  Feed(detector, &current, -20000, kArcVoltage_V, 10);
+  EXPECT_TRUE(detector.tripped());
+  detector.Reset(ControlPhase::kArc, 150.0f);
+  EXPECT_FALSE(detector.tripped());
+}
+
+TEST(PhaseDetectorGuards, ACurrentAboveTheTripLevelTripsAtThatSample) {
+  PhaseDetector detector = MakeDetector();  // I_trip = 800 A (the default)
+  EXPECT_FALSE(detector.Step(799.0f, kArcVoltage_V));
+  EXPECT_FALSE(detector.tripped());
+  detector.Step(801.0f, kArcVoltage_V);
+  EXPECT_TRUE(detector.tripped());
+}
+
+TEST(PhaseDetectorGuards, ZeroTurnsEachGuardOff) {
+  PhaseDetectorConfig config;
+  config.u_arc_threshold_V = 14.4f;
+  SetGradientFilter(config, kFilterTime_s, kSampleTime_s);
+  config.short_circuit_gradient_A_per_s = static_cast<float>(kShortCircuitGradient_A_per_s);
+  config.max_short_circuit_samples = 0;
+  config.trip_current_A = 0;
+  PhaseDetector detector;
+  detector.Init(config);
+  double current = 150;
+  EnterShortCircuit(detector, &current);
+  Feed(detector, &current, 0, kShortCircuitVoltage_V, 5000);
+  detector.Step(5000.0f, kShortCircuitVoltage_V);
+  EXPECT_FALSE(detector.tripped());
+}
+
 }  // namespace
 }  // namespace gmaw::controller

@@ -81,6 +81,23 @@ TEST(SwitchedCurrentController, PaperTableIsValid) {
   EXPECT_FALSE(ControllerConfigIsValid(falling_short_circuit));
 }
 
+TEST(SwitchedCurrentController, ATripHoldsE_WAtItsLowerLimitUntilReset) {
+  SwitchedCurrentController controller;
+  const ControllerConfig table = PaperTable();
+  controller.Init(table);
+  controller.Reset(ControlPhase::kArc, 200.0f, 60.0f);
+  EXPECT_GT(controller.Step(200.0f, 28.0f), table.e_w_min_V);
+  // A current past I_trip: the safe action, duty 0, whatever the error.
+  EXPECT_EQ(controller.Step(table.detector.trip_current_A + 1.0f, 28.0f), table.e_w_min_V);
+  EXPECT_TRUE(controller.tripped());
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_EQ(controller.Step(100.0f, 28.0f), table.e_w_min_V);
+  }
+  controller.Reset(ControlPhase::kArc, 200.0f, 60.0f);
+  EXPECT_FALSE(controller.tripped());
+  EXPECT_GT(controller.Step(200.0f, 28.0f), table.e_w_min_V);
+}
+
 TEST(SwitchedCurrentController, EWIsContinuousAtAPhaseChange) {
   SwitchedCurrentController controller;
   const ControllerConfig table = PaperTable();

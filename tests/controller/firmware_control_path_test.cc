@@ -87,5 +87,23 @@ TEST(ControlPath, TripsAboveTheOvercurrentLimitAndCommandsZeroDuty) {
   EXPECT_TRUE(path.tripped());
 }
 
+TEST(ControlPath, TripsWhenTheControllerTripsOnAnOverlongShortCircuit) {
+  ControlPath path = MakePath();
+  path.Reset(controller::ControlPhase::kShortCircuit, 200.0f, 20.0f);
+  // 200 A at 2 V, held: a wire stuck in the pool. The board's trip
+  // (550 A) never fires; the controller's N_sc does.
+  const std::uint32_t i_counts = 20 + static_cast<std::uint32_t>(200.0f / 0.15f);
+  const std::uint32_t u_counts = 5 + static_cast<std::uint32_t>(2.0f / 0.02f);
+  const std::uint32_t limit =
+      gain_table::kControllerConfig.detector.max_short_circuit_samples;
+  ASSERT_GT(limit, 0u);
+  for (std::uint32_t k = 0; k < limit; ++k) {
+    path.Step(i_counts, u_counts);
+    ASSERT_FALSE(path.tripped()) << "at sample " << k;
+  }
+  EXPECT_EQ(path.Step(i_counts, u_counts), 0u);
+  EXPECT_TRUE(path.tripped());
+}
+
 }  // namespace
 }  // namespace gmaw::fw

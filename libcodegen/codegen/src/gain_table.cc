@@ -130,6 +130,13 @@ TemplateValues GainTableValues(const GainTableSource& source, const PowerStage& 
   PutFloat(values, "detector_short_circuit_gradient_A_per_s",
            c.detector.short_circuit_gradient_A_per_s);
   PutFloat(values, "detector_arc_gradient_A_per_s", c.detector.arc_gradient_A_per_s);
+  for (const auto& [name, samples] :
+       {std::pair{"detector_reignition_voltage_samples", c.detector.reignition_voltage_samples},
+        std::pair{"detector_max_short_circuit_samples", c.detector.max_short_circuit_samples}}) {
+    values[name] = std::to_string(samples) + "u";
+    values[std::string(name) + "_decimal"] = std::to_string(samples);
+  }
+  PutFloat(values, "detector_trip_current_A", c.detector.trip_current_A);
   return values;
 }
 

@@ -29,6 +29,13 @@
 //                                     threshold, and the short circuit is
 //                                     run on the arc's gains
 //   "arc_gradient_A_per_s"            G_arc, "turns negative", default 0
+//   "reignition_voltage_samples"      N_U: u_arc above the threshold for this
+//                                     many samples ends a short circuit
+//                                     without the gradient (0: off), default 3
+//   "max_short_circuit_s"             a short circuit longer than this trips
+//                                     the controller (0: off), default 20e-3
+//   "trip_current_A"                  a current above this trips it (0: off),
+//                                     default 800
 //
 // Keys not named here (and "description") are refused, with the nearest
 // known key (json_keys.h): a mistyped key would otherwise leave its value
@@ -54,6 +61,9 @@
 //   gradient_filter_time_s       [0, 1e-3] s
 //   short_circuit_gradient_A_per_s  [1, 1e7] A/s
 //   arc_gradient_A_per_s         [-1e7, 0] A/s
+//   reignition_voltage_samples   an integer in [0, 64]
+//   max_short_circuit_s          [0, 1] s
+//   trip_current_A               [0, 10000] A
 
 #include <string>
 
@@ -82,6 +92,9 @@ struct ControlSpecRanges {
   double gradient_filter_time_max_s = 1e-3;
   double gradient_threshold_min_A_per_s = 1;
   double gradient_threshold_max_A_per_s = 1e7;
+  long long reignition_voltage_samples_max = 64;
+  double max_short_circuit_max_s = 1;
+  double trip_current_max_A = 10000;
 };
 inline constexpr ControlSpecRanges kSpecRanges{};
 
@@ -96,6 +109,9 @@ struct SwitchingSpec {
   double gradient_filter_time_s = 20e-6;
   double short_circuit_gradient_A_per_s = 15000;
   double arc_gradient_A_per_s = 0;
+  int reignition_voltage_samples = 3;  // N_U, 0: off (phase_detector.h)
+  double max_short_circuit_s = 20e-3;  // N_sc T, 0: off
+  double trip_current_A = 800;         // I_trip, 0: off
 };
 
 struct ControlSpec {

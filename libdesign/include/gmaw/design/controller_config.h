@@ -20,7 +20,10 @@
 //     "detector": { "u_arc_threshold_V": , "gradient_a": ,
 //                   "gradient_b_per_s": ,
 //                   "short_circuit_gradient_A_per_s": ,
-//                   "arc_gradient_A_per_s": } }
+//                   "arc_gradient_A_per_s": ,
+//                   "reignition_voltage_samples": N_U,   (integers;
+//                   "max_short_circuit_samples": N_sc,    absent: the
+//                   "trip_current_A": } }                 detector's defaults)
 //
 // The meaning of each coefficient: discrete_pid.h (P, I, D difference
 // equations), ramp_reference.h, phase_detector.h.

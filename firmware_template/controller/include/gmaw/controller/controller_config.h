@@ -47,7 +47,8 @@ struct ControllerConfig {
 // positive sample time within 1e-6 of 1 / control_rate_Hz,
 // e_w_min_V < e_w_max_V, valid PID coefficients, a rising short-circuit
 // ramp and a non-rising arc ramp, a finite floor, a positive threshold,
-// 0 <= a_g < 1, b_g > 0, G_sc > 0 >= G_arc. constexpr, so the firmware can
+// 0 <= a_g < 1, b_g > 0, G_sc > 0 >= G_arc, a finite
+// I_trip >= 0. constexpr, so the firmware can
 // static_assert it on its generated table.
 constexpr bool ControllerConfigIsValid(const ControllerConfig& c) {
   const PhaseDetectorConfig& d = c.detector;
@@ -70,7 +71,8 @@ constexpr bool ControllerConfigIsValid(const ControllerConfig& c) {
          d.gradient_b_per_s > 0.0f &&
          IsFinite(d.short_circuit_gradient_A_per_s) &&
          d.short_circuit_gradient_A_per_s > 0.0f &&
-         IsFinite(d.arc_gradient_A_per_s) && d.arc_gradient_A_per_s <= 0.0f;
+         IsFinite(d.arc_gradient_A_per_s) && d.arc_gradient_A_per_s <= 0.0f &&
+         IsFinite(d.trip_current_A) && d.trip_current_A >= 0.0f;
 }
 
 }  // namespace gmaw::controller

@@ -12,7 +12,10 @@
 //      is reset bumplessly to the last E_W with the error e_k it now sees,
 //      and E_W,k = E_W,k-1: the source voltage is continuous across the
 //      change;
-//   3. otherwise E_W,k = PID_phase(i_ref,k - i_k), clamped to the limits.
+//   3. otherwise E_W,k = PID_phase(i_ref,k - i_k), clamped to the limits;
+//   0. but once the detector has tripped (an overcurrent or an overlong
+//      short circuit, phase_detector.h), E_W,k = E_min, the safe action
+//      (duty 0), at every step until Reset; tripped() tells the firmware.
 //
 // The cost of one step is a few dozen float operations and two branches
 // (the firmware's test bounds it at 200 Cortex-M4F instructions).
@@ -52,7 +55,12 @@ class SwitchedCurrentController {
   // One control step: the measured weld current and joint voltage in, the
   // source voltage E_W out.
   float Step(float i_w_A, float u_arc_V) {
-    if (detector_.Step(i_w_A, u_arc_V)) {
+    const bool changed = detector_.Step(i_w_A, u_arc_V);
+    if (detector_.tripped()) {
+      e_w_V_ = config_.e_w_min_V;
+      return e_w_V_;
+    }
+    if (changed) {
       Restart(detector_.phase(), i_w_A, e_w_V_);
       ++phase_changes_;
       return e_w_V_;
@@ -63,6 +71,8 @@ class SwitchedCurrentController {
   }
 
   ControlPhase phase() const { return detector_.phase(); }
+  // The safe action is latched (see Step).
+  bool tripped() const { return detector_.tripped(); }
   float reference_A() const { return reference_A_; }  // i_ref of the last step
   float e_w_V() const { return e_w_V_; }              // E_W of the last step
   // Phase changes detected since the last Reset.
