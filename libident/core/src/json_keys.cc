@@ -1,5 +1,7 @@
 #include "gmaw/core/json_keys.h"
 
+#include <span>
+
 #include <algorithm>
 #include <cctype>
 #include <vector>
@@ -27,6 +29,10 @@ std::size_t KeyEditDistance(std::string_view a, std::string_view b) {
 
 std::string NearestKnownKey(std::string_view key,
                             std::initializer_list<std::string_view> known) {
+  return NearestKnownKey(key, std::span<const std::string_view>(known.begin(), known.size()));
+}
+
+std::string NearestKnownKey(std::string_view key, std::span<const std::string_view> known) {
   // Of equally distant keys, the one sharing the longest start with `key`
   // ("Ti" is as far from "Kp" as from "Ti_s").
   const auto common_start = [&](std::string_view candidate) {
@@ -56,6 +62,10 @@ std::string NearestKnownKey(std::string_view key,
 
 void RejectUnknownKeys(const JsonNode& node,
                        std::initializer_list<std::string_view> known) {
+  RejectUnknownKeys(node, std::span<const std::string_view>(known.begin(), known.size()));
+}
+
+void RejectUnknownKeys(const JsonNode& node, std::span<const std::string_view> known) {
   if (!node.json().is_object()) return;
   for (const auto& [name, value] : node.json().items()) {
     if (std::find(known.begin(), known.end(), std::string_view(name)) != known.end()) {

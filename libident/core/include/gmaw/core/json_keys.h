@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <initializer_list>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -27,11 +28,14 @@ std::size_t KeyEditDistance(std::string_view a, std::string_view b);
 // The member of `known` nearest to `key` (see above); "" for no keys.
 std::string NearestKnownKey(std::string_view key,
                             std::initializer_list<std::string_view> known);
+std::string NearestKnownKey(std::string_view key, std::span<const std::string_view> known);
 
 // Throws InputError naming the first member of the object `node` that is
 // not in `known` (its JSON path, the nearest known key). Does nothing for
 // a value that is not an object (the reader's At() reports that).
 void RejectUnknownKeys(const JsonNode& node,
                        std::initializer_list<std::string_view> known);
+// The same with the known keys gathered at run time.
+void RejectUnknownKeys(const JsonNode& node, std::span<const std::string_view> known);
 
 }  // namespace gmaw
