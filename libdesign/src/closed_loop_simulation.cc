@@ -17,6 +17,7 @@
 #include "gmaw/core/json_file.h"
 #include "gmaw/log/phase_segmentation.h"
 #include "gmaw/model/switched_plant.h"
+#include "gmaw/sim/physical_process.h"
 
 namespace gmaw {
 namespace {
@@ -269,6 +270,17 @@ void SimulateClosedLoop(const CircuitModel& model, const ControllerConfig& confi
                         ClosedLoopSimulation* result) {
   ValidateCircuitModel(model);
   options.Validate();
+  Require(options.plant_substeps >= 1, "plant_substeps", options.plant_substeps, ">= 1");
+  const double substep_s =
+      1.0 / (static_cast<double>(config.control_rate_Hz) * options.plant_substeps);
+  CircuitWeldPlant plant(model, options.transfer, StreamSeed(options.seed, kTransferStream),
+                         options.initial_current_A, substep_s);
+  SimulateClosedLoop(plant, config, options, result);
+}
+
+void SimulateClosedLoop(WeldPlant& plant, const ControllerConfig& config,
+                        const ClosedLoopOptions& options, ClosedLoopSimulation* result) {
+  options.Validate();
   if (!controller::ControllerConfigIsValid(config)) {
     throw std::invalid_argument(
         "closed-loop simulation: the controller table is not usable: " +
@@ -312,18 +324,13 @@ void SimulateClosedLoop(const CircuitModel& model, const ControllerConfig& confi
   std::vector<SwitchingInstant>& switches = result->switches;
   switches.clear();
 
-  SwitchedPlant plant(model, Phase::kArc, options.initial_current_A);
-  const std::unique_ptr<MetalTransfer> transfer =
-      MakeMetalTransfer(options.transfer, StreamSeed(options.seed, kTransferStream));
   AcquisitionOptions adc_options = options.acquisition;
   adc_options.rate_Hz = rate_Hz;
   Acquisition adc(adc_options, StreamSeed(options.seed, kNoiseStream));
-  transfer->BeginPhase(Phase::kArc, 0.0, plant.current_A());
 
   const float e_w_min = config.e_w_min_V;
   const float e_w_max = config.e_w_max_V;
-  const double steady_arc_V =
-      model.arc.E_ac_V + (model.known.RL_ohm + model.arc.R_arc_ohm) * options.initial_current_A;
+  const double steady_arc_V = plant.SteadyArcSourceVoltage_V(options.initial_current_A);
   const float e_w_initial = std::clamp(static_cast<float>(steady_arc_V), e_w_min, e_w_max);
   controller::SwitchedCurrentController controller;
   controller.Init(config);
@@ -349,10 +356,9 @@ void SimulateClosedLoop(const CircuitModel& model, const ControllerConfig& confi
   ClosedLoopResults& r = result->results;
   r = ClosedLoopResults{};
   std::uint64_t at_min = 0, at_max = 0;
-  double peak = plant.current_A();
   const int substeps = options.plant_substeps;
   const double substep_rate_Hz = rate_Hz * substeps;
-  const double substep_s = 1.0 / substep_rate_Hz;
+  std::vector<SwitchingInstant> step_switches;
   std::size_t log_index = 0;
   std::size_t until_log = 0;
 
@@ -361,7 +367,8 @@ void SimulateClosedLoop(const CircuitModel& model, const ControllerConfig& confi
     const double t_k = static_cast<double>(k) / rate_Hz;
     const double i_true = plant.current_A();
     const double u_true = plant.joint_voltage_V();
-    const AcquiredSample sample = adc.Sample(0.0, i_true, u_true);
+    const AcquiredSample sample =
+        adc.Sample(0.0, plant.sensed_current_A(), plant.sensed_voltage_V());
     r.current_saturated += sample.current_saturated;
     r.voltage_saturated += sample.voltage_saturated;
     const float command = controller.Step(static_cast<float>(sample.i_w_A),
@@ -398,37 +405,23 @@ void SimulateClosedLoop(const CircuitModel& model, const ControllerConfig& confi
     }
     --until_log;
 
-    // 4: the plant and the transfer over the period, phase ends exact.
+    // 4: the plant over the period, its phase ends exact (weld_plant.h).
     for (int s = 0; s < substeps; ++s) {
       const std::uint64_t step_index = static_cast<std::uint64_t>(k) * substeps + s;
-      const double t_start = static_cast<double>(step_index) / substep_rate_Hz;
       const double t_end = static_cast<double>(step_index + 1) / substep_rate_Hz;
-      double t = t_start;
-      while (true) {
-        const double i_start = plant.current_A();
-        const double v_start = plant.capacitor_voltage_V();
-        const Phase phase = plant.phase();
-        // Whole substeps all use the one length, so the plant's cached
-        // discretisation serves them (t_end - t_start varies in its last bits).
-        plant.Advance(e_w, t == t_start ? substep_s : t_end - t);
-        const auto end = transfer->Advance(t_end, plant.current_A());
-        if (!end) break;
-        plant.Reset(phase, i_start, v_start);
-        plant.Advance(e_w, *end - t);
-        peak = std::max(peak, plant.current_A());
-        const Phase next = phase == Phase::kArc ? Phase::kShortCircuit : Phase::kArc;
-        plant.SwitchTo(next);
-        switches.push_back({*end, next});
-        transfer->BeginPhase(next, *end, plant.current_A());
+      step_switches.clear();
+      plant.Advance(e_w, t_end, &step_switches);
+      for (const SwitchingInstant& change : step_switches) {
+        const Phase next = change.phase;
+        const Phase phase = next == Phase::kArc ? Phase::kShortCircuit : Phase::kArc;
+        switches.push_back(change);
         recorder.End(alpha[index(phase)], &tallies[index(phase)]);
-        recorder.Begin(next, *end);
+        recorder.Begin(next, change.t_s);
         if (pending) ++tallies[index(pending_phase)].missed;
         pending = controller_phase != next;
         pending_phase = next;
-        pending_since_s = *end;
-        t = *end;
+        pending_since_s = change.t_s;
       }
-      peak = std::max(peak, plant.current_A());
     }
   }
 
@@ -436,7 +429,7 @@ void SimulateClosedLoop(const CircuitModel& model, const ControllerConfig& confi
   r.time_at_e_w_min_s = static_cast<double>(at_min) / rate_Hz;
   r.time_at_e_w_max_s = static_cast<double>(at_max) / rate_Hz;
   r.fraction_at_limits = static_cast<double>(at_min + at_max) / static_cast<double>(n);
-  r.peak_current_A = peak;
+  r.peak_current_A = plant.peak_current_A();
   SegmentationOptions segmentation;
   segmentation.threshold_V = config.detector.u_arc_threshold_V;
   const std::vector<PhaseSegment> logged = SegmentPhases(log, segmentation);
@@ -599,6 +592,56 @@ ClosedLoopSimulation SimulateClosedLoopToFiles(const std::string& model_path,
   if (!record_path.empty()) {
     outputs.Stage(record_path,
                   DumpJson(ClosedLoopRecordToJson(model, controller, with_sources, simulation)));
+  }
+  outputs.Commit();
+  simulation.log.path = log_path;
+  return simulation;
+}
+
+ClosedLoopSimulation SimulatePhysicalClosedLoopToFiles(const std::string& physical_path,
+                                                       const std::string& design_path,
+                                                       const ClosedLoopOptions& options,
+                                                       const std::string& log_path,
+                                                       const std::string& record_path) {
+  std::vector<std::string> inputs = {design_path};
+  if (!physical_path.empty()) inputs.push_back(physical_path);
+  OutputFiles outputs(inputs);
+  outputs.Declare(log_path);
+  if (!record_path.empty()) outputs.Declare(record_path);
+  CheckAgainstOutputManifest(design_path);
+  const PhysicalProcessParameters parameters =
+      physical_path.empty() ? PhysicalProcessParameters{} : ReadPhysicalProcess(physical_path);
+  const JsonDocument design = JsonDocument::Load(design_path);
+  design.root().RequireSchema("gmaw-design/1");
+  RejectUnknownDesignKeys(design.root());
+  const ControllerConfig controller = ControllerConfigFromJson(design.root().At("controller"));
+  ClosedLoopOptions with_sources = options;
+  with_sources.metadata.emplace_back("process", "physical");
+  if (!physical_path.empty()) {
+    with_sources.metadata.emplace_back("physical_sha256", Sha256OfFile(physical_path));
+  }
+  with_sources.metadata.emplace_back("design_sha256", design.sha256());
+  with_sources.Validate();
+  PhysicalWeldPlant plant(parameters, StreamSeed(with_sources.seed, kTransferStream),
+                          with_sources.initial_current_A);
+  ClosedLoopSimulation simulation;
+  SimulateClosedLoop(plant, controller, with_sources, &simulation);
+  outputs.Stage(log_path, FormatWeldLog(simulation.log));
+  if (!record_path.empty()) {
+    nlohmann::ordered_json record =
+        ClosedLoopRecordToJson(CircuitModel{}, controller, with_sources, simulation);
+    nlohmann::ordered_json physical;
+    for (auto& [key, value] : record.items()) {
+      if (key == "model") {
+        physical["process"] = PhysicalProcessToJson(parameters);
+      } else if (key == "options") {
+        value.erase("transfer");
+        physical[key] = value;
+      } else {
+        physical[key] = value;
+      }
+    }
+    outputs.Stage(record_path, DumpJson(physical));
   }
   outputs.Commit();
   simulation.log.path = log_path;

@@ -73,6 +73,7 @@
 #include "gmaw/model/circuit_model.h"
 #include "gmaw/sim/metal_transfer.h"
 #include "gmaw/sim/process_simulator.h"
+#include "gmaw/sim/weld_plant.h"
 #include "gmaw/log/weld_log.h"
 #include "gmaw/log/weld_metrics.h"
 
@@ -173,6 +174,13 @@ void SimulateClosedLoop(const CircuitModel& model,
                         const ClosedLoopOptions& options,
                         ClosedLoopSimulation* result);
 
+// The same loop around any plant (weld_plant.h), e.g. the physical
+// process (physical_process.h): the plant starts at t = 0 in the arc at
+// options.initial_current_A; options.transfer and plant_substeps' role
+// for the transfer are the plant's business (each substep is one Advance).
+void SimulateClosedLoop(WeldPlant& plant, const ControllerConfig& controller,
+                        const ClosedLoopOptions& options, ClosedLoopSimulation* result);
+
 // The results as design.json records them ($.closed_loop.results): units
 // in the keys, NaN as null.
 nlohmann::ordered_json ClosedLoopResultsToJson(const ClosedLoopResults& results);
@@ -195,5 +203,17 @@ ClosedLoopSimulation SimulateClosedLoopToFiles(const std::string& model_path,
                                                const ClosedLoopOptions& options,
                                                const std::string& log_path,
                                                const std::string& record_path);
+
+// gmaw-sim --process physical --design D.json: the same with the physical
+// process of `physical_path` (gmaw-physical/1; the defaults when empty) as
+// the plant, its rupture thresholds drawn from StreamSeed(seed, 1). The
+// record is the closed-loop record with "process" (the parameters) in
+// place of "model"; the log's metadata carries "process": "physical" and
+// the sha256 of the parameter file and the design.
+ClosedLoopSimulation SimulatePhysicalClosedLoopToFiles(const std::string& physical_path,
+                                                       const std::string& design_path,
+                                                       const ClosedLoopOptions& options,
+                                                       const std::string& log_path,
+                                                       const std::string& record_path);
 
 }  // namespace gmaw

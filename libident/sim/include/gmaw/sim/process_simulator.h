@@ -34,6 +34,7 @@
 #include "gmaw/model/circuit_model.h"
 #include "gmaw/sim/excitation.h"
 #include "gmaw/sim/metal_transfer.h"
+#include "gmaw/sim/weld_plant.h"
 #include "gmaw/log/weld_log.h"
 
 namespace gmaw {
@@ -57,12 +58,6 @@ struct ProcessSimulationOptions {
   // Throws std::invalid_argument naming the value unless duration_s > 0
   // gives at least two samples, and every part is valid.
   void Validate() const;
-};
-
-// The phase entered at t_s.
-struct SwitchingInstant {
-  double t_s = 0;
-  Phase phase = Phase::kArc;
 };
 
 struct ProcessTruth {
