@@ -2,6 +2,7 @@
 // gmaw-sim --model M.json (--e-w-V 21.1 | --design D.json) --duration-s 2
 //          --rate-Hz 50000 [--seed N] [--truth T.json] -o LOG.csv
 //          [transfer, acquisition and excitation options]
+// gmaw-sim --process physical [--physical P.json] (--e-w-V 21.1 | --design D.json) ...
 //
 // Writes the weld log an acquisition system would record from the switched
 // circuit of M.json driven in open loop at E_W (process_simulator.h), and
@@ -9,6 +10,9 @@
 // With --design, the firmware's controller core runs the weld in closed
 // loop with the table of design.json's $.controller
 // (closed_loop_simulation.h); --truth then writes the closed-loop record.
+// With --process physical the plant is the physical process of P.json
+// (physical_process.h; its defaults without --physical) instead of M.json's
+// circuit, in open and in closed loop; the transfer options do not apply.
 
 #include <cstdint>
 #include <iostream>
@@ -18,6 +22,7 @@
 
 #include "gmaw/design/closed_loop_simulation.h"
 #include "gmaw/core/errors.h"
+#include "gmaw/sim/physical_process.h"
 #include "gmaw/sim/process_simulator.h"
 
 namespace gmaw {
@@ -27,6 +32,8 @@ struct SimToolOptions {
   std::string output_path;
   std::string truth_path;
   std::string design_path;  // closed loop: design.json (gmaw-design/1)
+  std::string process = "circuit";  // or "physical"
+  std::string physical_path;        // gmaw-physical/1, with --process physical
   // Everything the simulation needs but the model; --e-w-V sets
   // simulation.excitation.e_w_V.
   ProcessSimulationOptions simulation;
@@ -39,8 +46,16 @@ inline void AddSimOptions(CLI::App& app, SimToolOptions& options) {
   app.option_defaults()->always_capture_default();
   ProcessSimulationOptions& sim = options.simulation;
 
-  app.add_option("--model", options.model_path, "model.json (gmaw-model/1)")
-      ->required()
+  app.add_option("--process", options.process,
+                 "the plant: circuit (M.json's switched circuit) or physical "
+                 "(the physical process of --physical)")
+      ->check(CLI::IsMember({"circuit", "physical"}));
+  app.add_option("--model", options.model_path,
+                 "model.json (gmaw-model/1); required with --process circuit")
+      ->check(CLI::ExistingFile);
+  app.add_option("--physical", options.physical_path,
+                 "the physical process's parameters (gmaw-physical/1); with --process "
+                 "physical, its defaults when absent")
       ->check(CLI::ExistingFile);
   // Exactly one way of driving the source; a closed-loop mode joins this
   // group with its own option.
@@ -145,6 +160,7 @@ inline void AddSimOptions(CLI::App& app, SimToolOptions& options) {
 // Closed loop: the one call into the library, with the simulation options
 // that apply (the log's rate is --rate-Hz).
 inline int RunClosedLoopSim(const SimToolOptions& options) {
+  const bool physical = options.process == "physical";
   const ProcessSimulationOptions& sim = options.simulation;
   ClosedLoopOptions closed;
   closed.duration_s = sim.duration_s;
@@ -154,6 +170,11 @@ inline int RunClosedLoopSim(const SimToolOptions& options) {
   closed.log_rate_Hz = sim.acquisition.rate_Hz;
   const ClosedLoopSimulation simulation = [&] {
     try {
+      if (physical) {
+        return SimulatePhysicalClosedLoopToFiles(options.physical_path, options.design_path,
+                                                 closed, options.output_path,
+                                                 options.truth_path);
+      }
       return SimulateClosedLoopToFiles(options.model_path, options.design_path, closed,
                                        options.output_path, options.truth_path);
     } catch (const std::invalid_argument& error) {
@@ -173,7 +194,31 @@ inline int RunClosedLoopSim(const SimToolOptions& options) {
 // Open loop: the one call into the library; --design branches to the
 // closed loop.
 inline int RunSim(const SimToolOptions& options) {
+  const bool physical = options.process == "physical";
+  if (physical && !options.model_path.empty()) {
+    throw InputError("options: --model is the circuit's; --process physical takes --physical");
+  }
+  if (!physical && !options.physical_path.empty()) {
+    throw InputError("options: --physical needs --process physical");
+  }
+  if (!physical && options.model_path.empty()) {
+    throw InputError("options: --model is required (or --process physical)");
+  }
   if (!options.design_path.empty()) return RunClosedLoopSim(options);
+  if (physical) {
+    const PhysicalSimulation simulation = [&] {
+      try {
+        return SimulatePhysicalProcessToFiles(options.physical_path, options.simulation,
+                                              options.output_path, options.truth_path);
+      } catch (const std::invalid_argument& error) {
+        throw InputError(std::string("options: ") + error.what());
+      }
+    }();
+    std::cout << "gmaw-sim: physical process, " << simulation.log.size() << " samples, "
+              << simulation.switches.size() << " switching instants -> "
+              << options.output_path << "\n";
+    return kExitOk;
+  }
   // The simulator's preconditions are all on what the options say, so a
   // broken one is bad usage here.
   const ProcessSimulation simulation = [&] {

@@ -7,6 +7,8 @@
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "gmaw/log/weld_metrics.h"
 #include <unistd.h>
 
 #include "gmaw/design/control_spec.h"
@@ -28,7 +30,8 @@ TEST(SampleData, RegenerateShRemakesTheOpenLoopLogAndItsTruthByteForByte) {
   const std::string command = "GMAW_BIN_DIR='" + testing::BinDir() + "' '" + kData +
                               "regenerate.sh' '" + out.string() + "' > /dev/null";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
-  for (const char* name : {"openloop-paper.csv", "openloop-paper.truth.json"}) {
+  for (const char* name : {"openloop-paper.csv", "openloop-paper.truth.json",
+                           "openloop-physical.csv", "openloop-physical.truth.json"}) {
     const std::string regenerated = ReadFile((out / name).string());
     const std::string shipped = ReadFile(kData + name);
     EXPECT_TRUE(regenerated == shipped)
@@ -118,6 +121,20 @@ TEST(SampleData, SpecPaperIsTheSpecificationOfInterfacesMd) {
   }
   EXPECT_TRUE(raw.root().At("switching").Has("u_arc_threshold_V"));
   EXPECT_TRUE(raw.root().Has("computation_delay_samples"));
+}
+
+TEST(SampleData, ThePhysicalProcessLogIsHalfASecondOfShortArcAt21Volts) {
+  const WeldLog log = ReadWeldLog(kData + "openloop-physical.csv");
+  EXPECT_EQ(log.size(), 25000u);
+  const WeldMetrics metrics = ComputeWeldMetrics(log);
+  // Short-circuit transfer: tens to about a hundred short circuits a
+  // second, each of a few ms.
+  EXPECT_GE(metrics.sc_rate_per_s, 30);
+  EXPECT_LE(metrics.sc_rate_per_s, 150);
+  EXPECT_GE(metrics.t_sc_mean_ms, 1);
+  EXPECT_LE(metrics.t_sc_mean_ms, 6);
+  const JsonDocument truth = JsonDocument::Load(kData + "openloop-physical.truth.json");
+  truth.root().RequireSchema("gmaw-physical-truth/1");
 }
 
 }  // namespace
