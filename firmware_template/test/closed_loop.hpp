@@ -170,4 +170,69 @@ std::uint32_t RunClosedLoop(StepFunction&& step, RecordFunction&& record) {
   return path.controller().phase_changes();
 }
 
+// The detector's guards on the target (phase_detector.h), driven by a
+// scripted weld rather than the plant: an arc, a short circuit whose
+// current rises at the ramp, a re-ignition at which it goes on rising (a
+// fast short-circuit loop masks the fall the gradient rule waits for),
+// then a short circuit that never ends (a wire stuck in the pool).
+// The control path must see the re-ignition from the voltage at the N_U-th
+// sample above the threshold and trip after N_sc samples of the stuck
+// short circuit, commanding duty 0.
+inline constexpr std::uint32_t kGuardArcEnd = 100;
+inline constexpr std::uint32_t kGuardMaskedReignition = 300;
+inline constexpr std::uint32_t kGuardStuckOnset = 400;
+inline constexpr std::uint32_t kGuardSamples = 4000;
+
+struct GuardOutcome {
+  std::uint32_t reignition_sample = 0;   // the control path back in the arc
+  std::uint32_t stuck_onset_sample = 0;  // in the short circuit again
+  std::uint32_t trip_sample = 0;         // tripped, compare 0
+  std::uint32_t compare_after_trip = 1;
+};
+
+template <class StepFunction>
+GuardOutcome RunGuardScenario(StepFunction&& step) {
+  ControlPath path;
+  path.Init(gain_table::kControllerConfig, kTestBoard, kHalfPeriodCounts, gain_table::kDutyMax);
+  path.Reset(controller::ControlPhase::kArc, 200.0f, 30.0f);
+  GuardOutcome outcome;
+  controller::ControlPhase phase = controller::ControlPhase::kArc;
+  float i_A = 200.0f;
+  for (std::uint32_t k = 0; k < kGuardSamples; ++k) {
+    float u_V;
+    if (k < kGuardArcEnd) {
+      i_A -= 0.2f;  // -20 A/ms at 25 V
+      u_V = 25.0f;
+    } else if (k < kGuardMaskedReignition) {
+      i_A += 0.6f;  // +60 A/ms at 3 V
+      u_V = 3.0f;
+    } else if (k < kGuardStuckOnset) {
+      i_A += 0.6f;  // the arc is back, the current still rising
+      u_V = 25.0f;
+    } else {
+      if (k < kGuardStuckOnset + 20) i_A += 0.6f;  // then held at 2 V
+      u_V = 2.0f;
+    }
+    const std::uint32_t compare = step(path, AdcCounts(i_A, kTestBoard.i_w_A_per_count),
+                                       AdcCounts(u_V, kTestBoard.u_arc_V_per_count));
+    const controller::ControlPhase now = path.controller().phase();
+    if (now != phase) {
+      if (now == controller::ControlPhase::kArc && outcome.reignition_sample == 0) {
+        outcome.reignition_sample = k;
+      }
+      if (now == controller::ControlPhase::kShortCircuit && k >= kGuardStuckOnset) {
+        outcome.stuck_onset_sample = k;
+      }
+      phase = now;
+    }
+    if (path.tripped()) {
+      outcome.trip_sample = k;
+      outcome.compare_after_trip = compare;
+      break;
+    }
+  }
+  return outcome;
+}
+
 }  // namespace gmaw::fw::test
+

@@ -133,7 +133,13 @@ extern "C" void gmaw_main() {
     Timed(call_timing, [&] { return EmptyStep(idle, k, k); });
   }
 
+  const GuardOutcome guard = RunGuardScenario(ControlStep);
+
   console.Line("phase_changes", phase_changes);
+  console.Line("guard_reignition_sample", guard.reignition_sample);
+  console.Line("guard_stuck_onset_sample", guard.stuck_onset_sample);
+  console.Line("guard_trip_sample", guard.trip_sample);
+  console.Line("guard_compare_after_trip", guard.compare_after_trip);
   console.Line("steps", kSamples);
   console.Line("step_ticks_total", step_timing.total_ticks);
   console.Line("step_ticks_max", step_timing.max_ticks);

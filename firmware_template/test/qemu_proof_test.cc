@@ -138,6 +138,23 @@ TEST_F(FirmwareOnEmulatedCortexM4F, FollowsThePlantThroughEveryPhaseChange) {
   EXPECT_EQ(Value(*host_, "phase_changes"), kPlantPhaseChanges);
 }
 
+TEST_F(FirmwareOnEmulatedCortexM4F, SeesAMaskedReIgnitionFromTheVoltageAndTripsOnAStuckShortCircuit) {
+  const controller::PhaseDetectorConfig& detector = gain_table::kControllerConfig.detector;
+  ASSERT_GT(detector.reignition_voltage_samples, 0u);
+  ASSERT_GT(detector.max_short_circuit_samples, 0u);
+  for (const ProgramOutput* output : {target_, host_}) {
+    // The N_U-th sample at arc voltage, the current still rising.
+    EXPECT_EQ(Value(*output, "guard_reignition_sample"),
+              kGuardMaskedReignition + detector.reignition_voltage_samples - 1);
+    const double onset = Value(*output, "guard_stuck_onset_sample");
+    EXPECT_GE(onset, kGuardStuckOnset);
+    // N_sc samples after the detected onset are allowed; the next trips.
+    EXPECT_EQ(Value(*output, "guard_trip_sample"),
+              onset + detector.max_short_circuit_samples + 1);
+    EXPECT_EQ(Value(*output, "guard_compare_after_trip"), 0);
+  }
+}
+
 TEST_F(FirmwareOnEmulatedCortexM4F, TakesAtMost200InstructionsPerControlStep) {
   const double ticks_per_instruction =
       Value(*target_, "calibration_ticks") / Value(*target_, "calibration_instructions");
