@@ -41,8 +41,9 @@ struct SimToolOptions {
 
 inline void AddSimOptions(CLI::App& app, SimToolOptions& options) {
   app.description(
-      "Simulates the paper's switched circuit welding in open loop and writes the "
-      "weld log an acquisition system would record, with its truth.");
+      "Simulates the paper's switched circuit welding (or, with --process physical, the "
+      "physical process) in open or closed loop and writes the weld log an acquisition "
+      "system would record, with its truth.");
   app.option_defaults()->always_capture_default();
   ProcessSimulationOptions& sim = options.simulation;
 
@@ -57,6 +58,19 @@ inline void AddSimOptions(CLI::App& app, SimToolOptions& options) {
                  "the physical process's parameters (gmaw-physical/1); with --process "
                  "physical, its defaults when absent")
       ->check(CLI::ExistingFile);
+  // --model belongs to the circuit, --physical to the physical process.
+  app.parse_complete_callback([&options] {
+    const bool physical = options.process == "physical";
+    if (!physical && options.model_path.empty()) {
+      throw CLI::RequiredError("--model (the circuit's model; or --process physical)");
+    }
+    if (physical && !options.model_path.empty()) {
+      throw CLI::ValidationError("--model", "is the circuit's; --process physical takes --physical");
+    }
+    if (!physical && !options.physical_path.empty()) {
+      throw CLI::ValidationError("--physical", "needs --process physical");
+    }
+  });
   // Exactly one way of driving the source; a closed-loop mode joins this
   // group with its own option.
   auto* source = app.add_option_group("Source", "what drives E_W (exactly one)");

@@ -113,5 +113,18 @@ TEST_F(ClosedLoopSimTool, ALogRateThatDoesNotDivideTheControlRateIsBadUsage) {
             kExitOk);
 }
 
+TEST_F(ClosedLoopSimTool, RunsTheDesignAroundThePhysicalProcessWithItsRecord) {
+  ASSERT_EQ(RunTool("--process physical --design '" + Path("design.json") +
+                    "' --duration-s 0.05 --truth '" + Path("record.json") + "' -o '" +
+                    Path("log.csv") + "'"),
+            kExitOk);
+  const WeldLog log = ReadWeldLog(Path("log.csv"));
+  EXPECT_EQ(log.size(), 2500u);
+  const JsonDocument record = JsonDocument::Load(Path("record.json"));
+  record.root().RequireSchema("gmaw-closed-loop/1");
+  EXPECT_TRUE(record.root().Has("process"));
+  EXPECT_FALSE(record.root().Has("model"));
+}
+
 }  // namespace
 }  // namespace gmaw

@@ -22,6 +22,7 @@ namespace gmaw {
 namespace {
 
 const std::string kModel = std::string(GMAW_SOURCE_DIR) + "/data/model-paper.json";
+const std::string kPhysical = std::string(GMAW_SOURCE_DIR) + "/data/physical-default.json";
 
 // Parses `args` (after the program name) into fresh options.
 SimToolOptions Parse(std::vector<std::string> args) {
@@ -94,6 +95,35 @@ TEST(GmawSimCli, RefusesAMissingModelOrOutputAndUnknownNames) {
                CLI::ParseError);
   EXPECT_THROW(Parse({"--model", kModel, "--e-w-V", "21.1", "-o", "x", "--excitation", "chirp"}),
                CLI::ParseError);
+}
+
+TEST(GmawSimCli, ThePhysicalProcessTakesItsOwnParametersAndNoModel) {
+  const SimToolOptions options =
+      Parse({"--process", "physical", "--physical", kPhysical, "--e-w-V", "21.1", "-o", "x.csv"});
+  EXPECT_EQ(options.process, "physical");
+  EXPECT_EQ(options.physical_path, kPhysical);
+  EXPECT_NO_THROW(Parse({"--process", "physical", "--e-w-V", "21.1", "-o", "x.csv"}));
+  EXPECT_THROW(Parse({"--process", "physical", "--model", kModel, "--e-w-V", "21.1", "-o", "x"}),
+               CLI::ParseError);
+  EXPECT_THROW(Parse({"--model", kModel, "--physical", kPhysical, "--e-w-V", "21.1", "-o", "x"}),
+               CLI::ParseError);
+  EXPECT_THROW(Parse({"--process", "arc", "--e-w-V", "21.1", "-o", "x"}), CLI::ParseError);
+}
+
+TEST_F(GmawSimRun, ThePhysicalProcessRunsInOpenLoopAndIsBadInputWhenItsFileIs) {
+  EXPECT_EQ(RunTool("--process physical --physical '" + kPhysical +
+                    "' --e-w-V 21.1 --duration-s 0.05 --truth '" + Path("t.json") + "' -o '" +
+                    Path("log.csv") + "'"),
+            kExitOk);
+  const WeldLog log = ReadWeldLog(Path("log.csv"));
+  EXPECT_EQ(log.size(), 2500u);
+  EXPECT_NO_THROW(JsonDocument::Load(Path("t.json")).root().RequireSchema(
+      "gmaw-physical-truth/1"));
+  WriteFileAtomically(Path("bad.json"), R"({"schema": "gmaw-physical/1", "wire": {"ctwd_m": 1}})");
+  EXPECT_EQ(RunTool("--process physical --physical '" + Path("bad.json") +
+                    "' --e-w-V 21.1 -o '" + Path("other.csv") + "'"),
+            kExitBadInput);
+  EXPECT_FALSE(std::filesystem::exists(Path("other.csv")));
 }
 
 TEST_F(GmawSimRun, RunSimWritesTheLogAndTheTruth) {
