@@ -3,7 +3,11 @@
 // (gmaw/controller/switched_current_controller.h, the very code the
 // STM32F407 runs) driving the exact switched plant (switched_plant.h),
 // whose phases are switched by a metal-transfer model (metal_transfer.h),
-// through the acquisition's noise and ADC (acquisition.h).
+// through the acquisition's noise and ADC (acquisition.h). The plant is
+// any WeldPlant (weld_plant.h): the switched circuit with its metal
+// transfer (CircuitWeldPlant, the model's overload below) or the physical
+// process (physical_process.h); the controller's ADC samples what the
+// plant's sensors give out.
 //
 // The loop, per control period [t_k, t_k+1), t_k = k / control_rate_Hz:
 //   1. the controller's ADC samples the plant at t_k: i_k = Q_I(i(t_k) +
