@@ -156,6 +156,13 @@ TemplateValues GainTableValues(const GainTableSource& source, const MachineDescr
   PutFloat(values, "u_arc_V_per_count", static_cast<float>(machine.u_arc.per_count));
   PutFloat(values, "u_arc_offset_counts", static_cast<float>(machine.u_arc.offset_counts));
   PutFloat(values, "overcurrent_trip_A", static_cast<float>(machine.overcurrent_trip_A));
+  for (const auto& [name, samples] :
+       {std::pair{"detector_reignition_voltage_samples", c.detector.reignition_voltage_samples},
+        std::pair{"detector_max_short_circuit_samples", c.detector.max_short_circuit_samples}}) {
+    values[name] = std::to_string(samples) + "u";
+    values[std::string(name) + "_decimal"] = std::to_string(samples);
+  }
+  PutFloat(values, "detector_trip_current_A", c.detector.trip_current_A);
   return values;
 }
 
