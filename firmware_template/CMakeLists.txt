@@ -48,6 +48,12 @@ add_library(gmaw_fw_common INTERFACE)
 target_compile_options(gmaw_fw_common INTERFACE ${GMAW_FW_CPU_FLAGS} -ffp-contract=off
   -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti -fno-threadsafe-statics
   -fno-use-cxa-atexit)
+# Reproducible images: the debug information names the source and build
+# folders as "firmware" and "build", wherever the tree was built (the
+# pipeline builds in a staging folder of a random name).
+target_compile_options(gmaw_fw_common INTERFACE
+  -ffile-prefix-map=${CMAKE_CURRENT_SOURCE_DIR}=firmware
+  -ffile-prefix-map=${CMAKE_CURRENT_BINARY_DIR}=build)
 # newlib-nano for the memcpy and memset the compiler may call; the startup
 # code replaces crt0.
 target_link_options(gmaw_fw_common INTERFACE ${GMAW_FW_CPU_FLAGS} -nostartfiles

@@ -96,6 +96,11 @@ if(TARGET gmaw-pipeline AND TARGET gmaw_firmware)
                    ${GMAW_PIPELINE_SAMPLE_DIR}/report-screenshot.png)
   set_tests_properties(report_in_browser PROPERTIES
     FIXTURES_REQUIRED pipeline_sample LABELS firmware TIMEOUT 300)
+  add_test(NAME pipeline_reproducible
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_reproducible.sh
+                   $<TARGET_FILE:gmaw-pipeline> ${GMAW_PIPELINE_SAMPLE_DIR})
+  set_tests_properties(pipeline_reproducible PROPERTIES
+    FIXTURES_REQUIRED pipeline_sample LABELS firmware TIMEOUT 600 RUN_SERIAL ON)
   # `cmake --install` to a fresh prefix, then the installed main job.
   add_test(NAME install_and_run
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_and_run.sh ${PROJECT_BINARY_DIR}

@@ -56,13 +56,14 @@ constexpr MetricRow kMetricRows[] = {
     {"IVcc", &WeldMetrics::ivcc, "%.3f"},
 };
 
+// The steps' times are the progress lines' (stderr), not the report's:
+// the same inputs give the same report, byte for byte.
 void AddSteps(HtmlReport& report, const PipelineRun& run) {
   std::vector<std::vector<std::string>> rows;
   for (const PipelineStep& step : run.steps) {
-    rows.push_back({step.name, step.exit_status == 0 ? "done" : "failed",
-                    Format(step.elapsed_s * 1000, "%.0f"), step.message});
+    rows.push_back({step.name, step.exit_status == 0 ? "done" : "failed", step.message});
   }
-  report.AddTable({"step", "status", "time (ms)", "result"}, rows, "The run");
+  report.AddTable({"step", "status", "result"}, rows, "The run");
 }
 
 void AddData(HtmlReport& report, const PipelineRun& run) {
