@@ -15,6 +15,7 @@
 #include "gmaw/core/file_io.h"
 #include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
+#include "testing/input_error.h"
 
 namespace gmaw {
 namespace {
@@ -22,16 +23,6 @@ namespace {
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-
-template <typename Read>
-std::string ErrorOf(const Read& read) {
-  try {
-    read();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no error)";
-}
 
 class InputFileTest : public ::testing::Test {
  protected:
@@ -48,16 +39,16 @@ class InputFileTest : public ::testing::Test {
 TEST_F(InputFileTest, RefusesAFifoWithNoWriterInsteadOfWaitingForOne) {
   const std::string fifo = PathOf("spec.json");
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  EXPECT_THAT(ErrorOf([&] { ReadFile(fifo); }),
+  EXPECT_THAT(testing::InputErrorOf([&] { ReadFile(fifo); }),
               AllOf(StartsWith(fifo + ": "), HasSubstr("a FIFO"), HasSubstr("regular file")));
-  EXPECT_THAT(ErrorOf([&] { JsonDocument::Load(fifo); }), StartsWith(fifo + ": "));
+  EXPECT_THAT(testing::InputErrorOf([&] { JsonDocument::Load(fifo); }), StartsWith(fifo + ": "));
 }
 
 TEST_F(InputFileTest, RefusesADeviceAndADirectory) {
-  EXPECT_THAT(ErrorOf([] { ReadFile("/dev/zero"); }),
+  EXPECT_THAT(testing::InputErrorOf([] { ReadFile("/dev/zero"); }),
               AllOf(StartsWith("/dev/zero: "), HasSubstr("character device")));
-  EXPECT_THAT(ErrorOf([&] { ReadFile(directory_.string()); }), HasSubstr("a directory"));
-  EXPECT_THAT(ErrorOf([&] { ReadFile(PathOf("absent.json")); }), HasSubstr("cannot open"));
+  EXPECT_THAT(testing::InputErrorOf([&] { ReadFile(directory_.string()); }), HasSubstr("a directory"));
+  EXPECT_THAT(testing::InputErrorOf([&] { ReadFile(PathOf("absent.json")); }), HasSubstr("cannot open"));
 }
 
 TEST_F(InputFileTest, ReadsARegularFileWhole) {

@@ -3,6 +3,7 @@
 // the line and the JSON path, and says what would be accepted.
 
 #include "gmaw/core/json_file.h"
+#include "testing/input_error.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -18,25 +19,15 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-template <typename Read>
-std::string ErrorOf(const Read& read) {
-  try {
-    read();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no error)";
-}
-
 TEST(JsonDocument, NamesFileLineAndPathOfANumberBeyondTheRangeOfADouble) {
   const std::string text =
       "{ \"schema\": \"gmaw-model/1\",\n  \"arc\": { \"parameters\": [1, 2,\n 1e400 ] } }\n";
-  EXPECT_THAT(ErrorOf([&] { JsonDocument::Parse(text, "model.json"); }),
+  EXPECT_THAT(testing::InputErrorOf([&] { JsonDocument::Parse(text, "model.json"); }),
               AllOf(StartsWith("model.json:3:"), HasSubstr("$.arc.parameters[2]: "),
                     HasSubstr("beyond the range of a double"), HasSubstr("1.7976931348623157e308")));
-  EXPECT_THAT(ErrorOf([] { JsonDocument::Parse("{\"a\": -1e999}", "spec.json"); }),
+  EXPECT_THAT(testing::InputErrorOf([] { JsonDocument::Parse("{\"a\": -1e999}", "spec.json"); }),
               StartsWith("spec.json:1:"));
-  EXPECT_THAT(ErrorOf([] { JsonDocument::Parse("{\"a\": -1e999}", "spec.json"); }),
+  EXPECT_THAT(testing::InputErrorOf([] { JsonDocument::Parse("{\"a\": -1e999}", "spec.json"); }),
               HasSubstr("$.a: "));
   // An integer too long for 64 bits is read as a double, and so is fine
   // up to the same range.
@@ -44,7 +35,7 @@ TEST(JsonDocument, NamesFileLineAndPathOfANumberBeyondTheRangeOfADouble) {
 }
 
 TEST(JsonDocument, NamesThePathWhereTheSyntaxBreaks) {
-  EXPECT_THAT(ErrorOf([] { JsonDocument::Parse("{\"a\": {\"b\": [1, 2,, 3]}}", "d.json"); }),
+  EXPECT_THAT(testing::InputErrorOf([] { JsonDocument::Parse("{\"a\": {\"b\": [1, 2,, 3]}}", "d.json"); }),
               AllOf(StartsWith("d.json:1:"), HasSubstr("$.a.b[2]: not valid JSON")));
 }
 
@@ -55,19 +46,19 @@ TEST(JsonNode, ReadsAnIntegerOnlyInsideItsRangeAndSaysTheRange) {
       "design.json");
   const JsonNode root = document.root();
   EXPECT_EQ(root.At("ok").IntegerIn(0, 0xFFFFFFFFll), 0xFFFFFFFFll);
-  EXPECT_THAT(ErrorOf([&] { root.At("big").IntegerIn(0, 0xFFFFFFFFll); }),
+  EXPECT_THAT(testing::InputErrorOf([&] { root.At("big").IntegerIn(0, 0xFFFFFFFFll); }),
               AllOf(StartsWith("design.json: $.big: "),
                     HasSubstr("expected an integer in [0, 4294967295], found 4294967296")));
   // Beyond long long: refused, not wrapped to a negative number.
-  EXPECT_THAT(ErrorOf([&] { root.At("huge").Integer(); }),
+  EXPECT_THAT(testing::InputErrorOf([&] { root.At("huge").Integer(); }),
               HasSubstr("$.huge: expected an integer in [-9223372036854775808, "
                         "9223372036854775807], found 18446744073709551615"));
   EXPECT_EQ(root.At("low").Integer(), -9223372036854775807ll - 1);
-  EXPECT_THAT(ErrorOf([&] { root.At("low").IntegerIn(0, 10); }), HasSubstr("in [0, 10]"));
+  EXPECT_THAT(testing::InputErrorOf([&] { root.At("low").IntegerIn(0, 10); }), HasSubstr("in [0, 10]"));
   // Never truncated.
-  EXPECT_THAT(ErrorOf([&] { root.At("half").IntegerIn(0, 10); }),
+  EXPECT_THAT(testing::InputErrorOf([&] { root.At("half").IntegerIn(0, 10); }),
               HasSubstr("$.half: expected an integer in [0, 10], found 2.5"));
-  EXPECT_THAT(ErrorOf([&] { root.At("whole_float").Integer(); }), HasSubstr("found 2.0"));
+  EXPECT_THAT(testing::InputErrorOf([&] { root.At("whole_float").Integer(); }), HasSubstr("found 2.0"));
 }
 
 }  // namespace

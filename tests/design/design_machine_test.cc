@@ -15,6 +15,7 @@
 #include "gmaw/design/design_command.h"
 #include "gmaw/model/circuit_model.h"
 #include "gmaw/model/machine.h"
+#include "testing/input_error.h"
 
 namespace gmaw {
 namespace {
@@ -25,13 +26,11 @@ const std::string kData = GMAW_SOURCE_DIR "/data/";
 
 std::string Contradiction(const MachineDescription& machine, const CircuitModel& model,
                           const ControlSpec& spec) {
-  try {
+  const std::string error = testing::InputErrorOf([&] {
     CheckDesignInputsAgainstMachine(machine, "machine.json", model, "model.json", spec,
                                     "spec.json");
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "";
+  });
+  return error == "(no error)" ? "" : error;
 }
 
 TEST(DesignForAMachine, ThePapersSpecAndModelFitThePapersMachine) {

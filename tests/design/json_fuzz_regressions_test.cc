@@ -11,27 +11,17 @@
 #include <string>
 #include <vector>
 
+#include "fuzz/kept_inputs.h"
 #include "fuzz/json_fuzz_check.h"
 #include "gmaw/core/file_io.h"
 
 namespace gmaw {
 namespace {
 
-std::vector<std::filesystem::path> FilesIn(const std::string& folder) {
-  std::vector<std::filesystem::path> files;
-  const std::filesystem::path path = std::filesystem::path(GMAW_SOURCE_DIR) / folder;
-  if (!std::filesystem::exists(path)) return files;  // no crash kept yet
-  for (const auto& entry : std::filesystem::directory_iterator(path)) {
-    if (entry.is_regular_file()) files.push_back(entry.path());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 std::vector<std::filesystem::path> SeedsOf(const fuzz::JsonReader& reader) {
-  std::vector<std::filesystem::path> seeds = FilesIn(std::string("tests/fuzz/corpus/") + reader.name);
+  std::vector<std::filesystem::path> seeds = fuzz::KeptInputs(std::string("tests/fuzz/corpus/") + reader.name);
   for (const char* folder : {"data", "tests/golden"}) {
-    for (const auto& file : FilesIn(folder)) {
+    for (const auto& file : fuzz::KeptInputs(folder)) {
       if (file.extension() != ".json") continue;
       // The file's own schema, not one quoted inside it (design.json holds
       // its spec, gmaw-spec/1, and is no spec).
@@ -46,7 +36,7 @@ std::vector<std::filesystem::path> SeedsOf(const fuzz::JsonReader& reader) {
 
 TEST(JsonFuzzRegressions, EveryPastCrashInputIsRefusedNamingTheFileOrRead) {
   for (const fuzz::JsonReader& reader : fuzz::JsonReaders()) {
-    for (const auto& file : FilesIn(std::string("tests/fuzz/regressions/") + reader.name)) {
+    for (const auto& file : fuzz::KeptInputs(std::string("tests/fuzz/regressions/") + reader.name)) {
       std::string broken;
       fuzz::CheckJsonBytes(reader, ReadFile(file.string()), &broken);
       EXPECT_EQ(broken, "") << reader.name << ": " << file;

@@ -17,6 +17,7 @@
 #include "fuzz/weld_log_fuzz_check.h"
 #include "gmaw/core/errors.h"
 #include "gmaw/log/weld_log.h"
+#include "testing/input_error.h"
 #include "testing/synthetic_weld_log.h"
 
 namespace gmaw {
@@ -81,12 +82,7 @@ void ExpectSameSamples(const WeldLog& read) {
 }
 
 std::string ErrorOf(const std::string& text, const LogReadOptions& options) {
-  try {
-    ParseWeldLog(text, "export.csv", options);
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no error)";
+  return testing::InputErrorOf([&] { ParseWeldLog(text, "export.csv", options); });
 }
 
 LogReadOptions Checked() {

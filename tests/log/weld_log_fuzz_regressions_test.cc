@@ -10,25 +10,15 @@
 #include <string>
 #include <vector>
 
+#include "fuzz/kept_inputs.h"
 #include "fuzz/weld_log_fuzz_check.h"
 #include "gmaw/core/file_io.h"
 
 namespace gmaw {
 namespace {
 
-std::vector<std::filesystem::path> FilesIn(const char* folder) {
-  std::vector<std::filesystem::path> files;
-  const std::filesystem::path path = std::filesystem::path(GMAW_SOURCE_DIR) / folder;
-  if (!std::filesystem::exists(path)) return files;  // no crash kept yet
-  for (const auto& entry : std::filesystem::directory_iterator(path)) {
-    if (entry.is_regular_file()) files.push_back(entry.path());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 TEST(WeldLogFuzzRegressions, EveryPastCrashInputIsRefusedOrReadWhole) {
-  for (const auto& file : FilesIn("tests/fuzz/regressions/weld_log")) {
+  for (const auto& file : fuzz::KeptInputs("tests/fuzz/regressions/weld_log")) {
     const std::string bytes = ReadFile(file.string());
     for (const LogReadOptions& options : fuzz::ReaderOptionSets()) {
       EXPECT_EQ(fuzz::CheckWeldLogBytes(bytes, options), "") << file;
@@ -37,7 +27,7 @@ TEST(WeldLogFuzzRegressions, EveryPastCrashInputIsRefusedOrReadWhole) {
 }
 
 TEST(WeldLogFuzzRegressions, EverySeedIsReadWholeByAtLeastOneOfTheToolsReaders) {
-  const auto seeds = FilesIn("tests/fuzz/corpus/weld_log");
+  const auto seeds = fuzz::KeptInputs("tests/fuzz/corpus/weld_log");
   ASSERT_GE(seeds.size(), 3u);
   for (const auto& file : seeds) {
     const std::string bytes = ReadFile(file.string());

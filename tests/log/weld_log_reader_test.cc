@@ -16,6 +16,7 @@
 #include "gmaw/core/output_files.h"
 #include "gmaw/core/random.h"
 #include "gmaw/log/weld_log.h"
+#include "testing/input_error.h"
 
 namespace gmaw {
 namespace {
@@ -30,23 +31,8 @@ using ::testing::StartsWith;
 // (1e-3, 1e-6): one rounding, so a few ulps of the value.
 constexpr double kUnitConversionTolerance = 1e-12;
 
-template <typename Read>
-std::string ErrorOfCall(const Read& read) {
-  try {
-    read();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no error)";
-}
-
 std::string ErrorOf(std::string_view text, const LogReadOptions& options = {}) {
-  try {
-    ParseWeldLog(text, "weld.csv", options);
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no error)";
+  return testing::InputErrorOf([&] { ParseWeldLog(text, "weld.csv", options); });
 }
 
 TEST(WeldLogReader, ReadsMetadataColumnsAndSamplesOfGmawsOwnFormat) {
@@ -427,10 +413,10 @@ TEST_F(WeldLogFile, RefusesAFifoADeviceAndADirectoryWithoutBlocking) {
   std::filesystem::remove(fifo);
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   // With no writer, a blocking open() would never return.
-  EXPECT_THAT(ErrorOfCall([&] { ReadWeldLog(fifo); }), AllOf(StartsWith(fifo + ": "), HasSubstr("FIFO")));
+  EXPECT_THAT(testing::InputErrorOf([&] { ReadWeldLog(fifo); }), AllOf(StartsWith(fifo + ": "), HasSubstr("FIFO")));
   std::filesystem::remove(fifo);
-  EXPECT_THAT(ErrorOfCall([] { ReadWeldLog("/dev/null"); }), HasSubstr("character device"));
-  EXPECT_THAT(ErrorOfCall([&] { ReadWeldLog(directory_.string()); }), HasSubstr("directory"));
+  EXPECT_THAT(testing::InputErrorOf([] { ReadWeldLog("/dev/null"); }), HasSubstr("character device"));
+  EXPECT_THAT(testing::InputErrorOf([&] { ReadWeldLog(directory_.string()); }), HasSubstr("directory"));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "gmaw/core/errors.h"
 #include "gmaw/core/json_file.h"
+#include "testing/input_error.h"
 
 namespace gmaw {
 namespace {
@@ -29,12 +30,7 @@ MachineDescription Read(const nlohmann::json& json) {
 }
 
 std::string ErrorReading(const nlohmann::json& json) {
-  try {
-    Read(json);
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no error)";
+  return testing::InputErrorOf([&] { Read(json); });
 }
 
 TEST(MachineDescription, ReadsThePapersMachineWithTheTemplatesBoard) {
