@@ -1,6 +1,8 @@
 #!/usr/bin/python3
 """Renders a gmaw report in headless Chromium and checks it as a reader would.
 
+The gains table must be whole within the first screen (1200 x 900).
+
   report_in_browser.py REPORT.html SCREENSHOT.png
 
 Drives Debian's chromium through chromedriver (the W3C WebDriver protocol,
@@ -129,6 +131,15 @@ def main():
               broken: images.filter(i => !(i.complete && i.naturalWidth > 0))
                             .map(i => i.alt),
               tables: document.querySelectorAll('table').length,
+              // The summary a reader wants first: the gains table, whole,
+              // within the first screen without scrolling.
+              gains_bottom: (() => {
+                const cell = Array.from(document.querySelectorAll('th'))
+                                  .find(th => th.textContent.trim() === 'Kp (V/A)');
+                if (!cell) return null;
+                return cell.closest('table').getBoundingClientRect().bottom;
+              })(),
+              screen_height: window.innerHeight,
             };""", "args": []})
         png = base64.b64decode(request(port, "GET", f"/session/{sid}/screenshot"))
         with open(screenshot, "wb") as out:
@@ -143,6 +154,11 @@ def main():
             failures.append("the page has almost no text")
         if state["figures"] == 0:
             failures.append("the page has no figure")
+        if state["gains_bottom"] is None:
+            failures.append("the page has no table of the gains (a 'Kp (V/A)' column)")
+        elif state["gains_bottom"] > state["screen_height"]:
+            failures.append(f"the gains end {state['gains_bottom']:.0f} px down the page, below "
+                            f"the first screen ({state['screen_height']} px)")
         for alt in state["broken"]:
             failures.append(f"figure not loaded: {alt}")
         if ink < MIN_INK_FRACTION:

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -106,17 +108,25 @@ Figure RootLocusFigure(const ControllerDesign& design, Phase phase,
                                   "points lt 3 pt 6 ps 1.3"));
   panel.series.push_back(PointsOf("chosen poles, Kp = " + Fixed(d.gains.Kp), loop.closed_loop_poles,
                                   scale, "points lt 2 pt 7 ps 1.1"));
+  if (!loop.pole_settling.cancelled_poles.empty()) {
+    panel.series.push_back(PointsOf("cancelled by a zero (not dominant)",
+                                    loop.pole_settling.cancelled_poles, scale,
+                                    "points lc rgb '#6a1b9a' pt 4 ps 1.8"));
+  }
   if (discrete) {
     const double r = region.z_radius(T);
     panel.series.push_back(Circle("unit circle", 1.0, "lines lc rgb '#777777' dt 2"));
-    panel.commands.push_back("set object 1 circle at 0,0 size " + Fixed(r, 9) +
-                             " fc rgb '#2e7d32' fs transparent solid 0.12 noborder behind");
+    // MATLAB's convention: the forbidden region shaded, here |z| > r.
+    panel.commands.push_back("set object 1 rect from -2,-2 to 2,2 fc rgb '#c62828' fs "
+                             "transparent solid 0.10 noborder behind");
+    panel.commands.push_back("set object 2 circle at 0,0 size " + Fixed(r, 9) +
+                             " fc rgb '#ffffff' fs solid 1.0 noborder behind");
     panel.x_range = {-1.1, 1.1};
     panel.y_range = {-1.1, 1.1};
     panel.title = std::string(PhaseName(phase)) + ": z-plane at " +
                   Fixed(1 / T, 6) + " Hz, delay " +
                   std::to_string(design.spec.computation_delay_samples) +
-                  " sample(s); shaded |z| < " + Fixed(r, 4);
+                  " sample(s); forbidden (shaded) |z| > " + Fixed(r, 4);
     panel.x_label = "Re z";
     panel.y_label = "Im z";
   } else {
@@ -125,13 +135,14 @@ Figure RootLocusFigure(const ControllerDesign& design, Phase phase,
       if (std::abs(p) < 30 * sigma) extent = std::max(extent, 1.3 * std::abs(p));
     }
     const double x = extent * scale;
-    panel.commands.push_back("set object 1 rect from " + Fixed(-1e3 * x, 9) + "," +
-                             Fixed(-1e3 * x, 9) + " to " + Fixed(-sigma * scale, 9) + "," +
+    // MATLAB's convention: the forbidden region shaded, here Re s > -sigma.
+    panel.commands.push_back("set object 1 rect from " + Fixed(-sigma * scale, 9) + "," +
+                             Fixed(-1e3 * x, 9) + " to " + Fixed(1e3 * x, 9) + "," +
                              Fixed(1e3 * x, 9) +
-                             " fc rgb '#2e7d32' fs transparent solid 0.12 noborder behind");
+                             " fc rgb '#c62828' fs transparent solid 0.10 noborder behind");
     panel.x_range = {-x, 0.15 * x};
     panel.y_range = {-0.6 * x, 0.6 * x};
-    panel.title = std::string(PhaseName(phase)) + ": s-plane; shaded Re s < -" +
+    panel.title = std::string(PhaseName(phase)) + ": s-plane; forbidden (shaded) Re s > -" +
                   Fixed(sigma * 1e-3) + " krad/s";
     panel.x_label = "Re s (krad/s)";
     panel.y_label = "Im s (krad/s)";
@@ -211,6 +222,162 @@ Figure ResponseFigure(const ControllerDesign& design, Phase phase) {
   Figure figure;
   figure.panels = {step, ramp, change};
   return figure;
+}
+
+StepCharacteristics CharacteristicsOf(const TimeResponse& step, double band) {
+  StepCharacteristics c;
+  if (step.output.empty()) throw std::invalid_argument("CharacteristicsOf: an empty response");
+  const double final_value = step.output.back();
+  if (!(std::isfinite(final_value) && final_value > 0)) {
+    c.rise_time_s = c.settling_time_s = std::numeric_limits<double>::infinity();
+    c.overshoot = std::numeric_limits<double>::quiet_NaN();
+    return c;
+  }
+  double t10 = -1, t90 = -1, peak = -std::numeric_limits<double>::infinity();
+  c.settling_time_s = 0;
+  for (std::size_t k = 0; k < step.output.size(); ++k) {
+    const double y = step.output[k];
+    if (t10 < 0 && y >= 0.1 * final_value) t10 = step.time_s[k];
+    if (t90 < 0 && y >= 0.9 * final_value) t90 = step.time_s[k];
+    peak = std::max(peak, y);
+    if (std::fabs(y - final_value) > band * final_value) {
+      c.settling_time_s = k + 1 < step.time_s.size() ? step.time_s[k + 1]
+                                                      : std::numeric_limits<double>::infinity();
+    }
+  }
+  c.rise_time_s = t90 >= 0 ? t90 - t10 : std::numeric_limits<double>::infinity();
+  c.overshoot = std::max(0.0, (peak - final_value) / final_value);
+  return c;
+}
+
+double RampErrorAtEnd_A(const TransferFunction& closed_loop, double slope_A_per_s,
+                        double duration_s) {
+  const TimeResponse ramp = RampResponse(closed_loop, slope_A_per_s, duration_s);
+  if (ramp.output.empty()) return std::numeric_limits<double>::quiet_NaN();
+  return ramp.reference.back() - ramp.output.back();
+}
+
+Figure BodeFigure(const ControllerDesign& design, Phase phase) {
+  const PhaseDesign& d = design.phase(phase);
+  const double T = design.spec.sample_time_s();
+  const double nyquist_rad_per_s = kPi / T;
+  // Three decades below the gain crossover's order, up to Nyquist.
+  const double w_min = nyquist_rad_per_s * 1e-4;
+  constexpr int kPoints = 400;
+  FigurePanel magnitude, phase_panel;
+  for (const LoopAnalysis* loop : {&d.continuous_loop, &d.discrete_loop}) {
+    std::vector<double> f_Hz, gain_dB, phase_deg;
+    double unwrap = 0, previous = 0;
+    for (int k = 0; k <= kPoints; ++k) {
+      const double w = w_min * std::pow(nyquist_rad_per_s / w_min, k / double(kPoints));
+      const std::complex<double> L = loop->open_loop.FrequencyResponse(w);
+      double angle = std::arg(L) * 180 / kPi;
+      if (k > 0) {
+        while (angle + unwrap - previous > 180) unwrap -= 360;
+        while (angle + unwrap - previous < -180) unwrap += 360;
+      }
+      previous = angle + unwrap;
+      f_Hz.push_back(w / (2 * kPi));
+      gain_dB.push_back(20 * std::log10(std::abs(L)));
+      phase_deg.push_back(previous);
+    }
+    const bool discrete = loop->is_discrete();
+    const std::string style = discrete ? "lines lt 2 lw 1.5" : "lines lt 1 lw 1.5 dt 2";
+    const std::string name = discrete ? "discrete (firmware)" : "continuous";
+    magnitude.series.push_back(Series(name, f_Hz, gain_dB, style));
+    phase_panel.series.push_back(Series(name, f_Hz, phase_deg, style));
+  }
+  const StabilityMargins& m = d.discrete_loop.margins;
+  const auto mark = [](FigurePanel& panel, double w, const std::string& colour) {
+    if (!std::isfinite(w)) return;
+    const std::string f = Fixed(w / (2 * kPi), 9);
+    panel.commands.push_back("set arrow from " + f + ", graph 0 to " + f +
+                             ", graph 1 nohead lc rgb '" + colour + "' dt 3");
+  };
+  for (FigurePanel* panel : {&magnitude, &phase_panel}) {
+    panel->log_x = true;
+    panel->x_range = std::pair{w_min / (2 * kPi), nyquist_rad_per_s / (2 * kPi)};
+    panel->commands.push_back("set key bottom left");
+    panel->x_label = "frequency (Hz)";
+    mark(*panel, m.gain_crossover_rad_per_s, "#1565c0");
+    mark(*panel, m.phase_crossover_rad_per_s, "#c62828");
+  }
+  magnitude.y_label = "|L| (dB)";
+  magnitude.title = std::string(PhaseName(phase)) + ": Bode plot of the loop L = C G; gain margin " +
+                    Fixed(m.gain_margin_dB, 3) + " dB (red: -180 deg crossing)";
+  magnitude.series.push_back(Series("", {w_min / (2 * kPi), nyquist_rad_per_s / (2 * kPi)},
+                                    {0, 0}, "lines lc rgb '#777777' dt 2"));
+  phase_panel.y_label = "phase of L (deg)";
+  phase_panel.title = "phase margin " + Fixed(m.phase_margin_deg, 3) +
+                      " deg (blue: |L| = 0 dB crossing), Ms " + Fixed(m.peak_sensitivity, 3);
+  phase_panel.series.push_back(Series("", {w_min / (2 * kPi), nyquist_rad_per_s / (2 * kPi)},
+                                      {-180, -180}, "lines lc rgb '#777777' dt 2"));
+  Figure figure;
+  figure.panels = {magnitude, phase_panel};
+  figure.panel_height_px = 260;
+  return figure;
+}
+
+namespace {
+
+// The phase's mean length in the design's closed-loop simulation (the
+// spec's settling time x 20 when there is none): the span a ramp really
+// lasts.
+double TypicalPhaseDuration_s(const ControllerDesign& design, Phase phase) {
+  if (design.closed_loop) {
+    const WeldMetrics& metrics = design.closed_loop->results.metrics;
+    const double ms = phase == Phase::kShortCircuit ? metrics.t_sc_mean_ms : metrics.t_arc_mean_ms;
+    if (std::isfinite(ms) && ms > 0) return ms * 1e-3;
+  }
+  return 20 * design.spec.phase(phase).settling_time_s;
+}
+
+}  // namespace
+
+void AddDesignSummary(HtmlReport& report, const ControllerDesign& design) {
+  if (design.meets_spec) {
+    report.AddParagraph("Verdict: the design meets its specification in the discrete loop the "
+                        "firmware runs, in the switched closed loop and over the robustness set.");
+  } else {
+    report.AddWarning("Verdict: the design misses its specification (meets_spec false); "
+                      "gmaw-codegen refuses it without --allow-miss.");
+  }
+  std::vector<std::vector<std::string>> gains, loops;
+  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+    const PhaseDesign& d = design.phase(p);
+    const auto& c = p == Phase::kShortCircuit ? design.controller.short_circuit
+                                              : design.controller.arc;
+    gains.push_back({PhaseName(p), Fixed(d.gains.Kp), Us(d.gains.Ti_s), Us(d.gains.Td_s),
+                     Fixed(d.gains.N), Fixed(c.pid.Kp, 6), Fixed(c.pid.b_i, 6),
+                     Fixed(c.pid.a_d, 6), Fixed(c.pid.b_d, 6)});
+    const LoopAnalysis& a = d.discrete_loop;
+    const PhaseSpec& spec = design.spec.phase(p);
+    const StepCharacteristics step =
+        CharacteristicsOf(StepResponse(ClosedLoop(a.open_loop), 4 * spec.settling_time_s),
+                          spec.settling_band);
+    const double phase_s = TypicalPhaseDuration_s(design, p);
+    loops.push_back({PhaseName(p), Us(step.rise_time_s),
+                     Fixed(100 * step.overshoot, 3) + " %",
+                     Us(a.settling_time_from_response_s) + " / " + Us(a.settling_time_after_switch_s),
+                     Us(spec.settling_time_s),
+                     Fixed(RampErrorAtEnd_A(ClosedLoop(a.open_loop), spec.ramp_A_per_s, phase_s), 3) +
+                         " A after " + Fixed(phase_s * 1e3, 3) + " ms",
+                     Fixed(a.margins.gain_margin_dB, 3), Fixed(a.margins.phase_margin_deg, 3),
+                     Fixed(a.margins.peak_sensitivity, 3),
+                     a.meets_settling ? "yes" : "NO"});
+  }
+  report.AddTable({"phase", "Kp (V/A)", "Ti", "Td", "N", "firmware Kp", "b_i", "a_d", "b_d"}, gains,
+                  "the gains: standard form with filtered derivative, and the discrete "
+                  "coefficients the firmware runs (" + std::string(controller::kDiscretisation) + ")");
+  report.AddTable({"phase", "rise (10-90 %)", "overshoot", "settling: step / after a switch",
+                   "asked", "ramp error at the phase's end", "GM (dB)", "PM (deg)", "Ms",
+                   "meets settling"},
+                  loops,
+                  "the discrete loop at " + Fixed(design.spec.control_rate_Hz, 8) +
+                      " Hz with " + std::to_string(design.spec.computation_delay_samples) +
+                      " sample(s) of delay: step-response characteristics against the spec, the "
+                      "ramp's tracking error at the end of the phase's mean length in the closed "
+                      "loop, margins");
 }
 
 Figure ClosedLoopTraceFigure(const ControllerDesign& design, double start_s,
@@ -296,14 +463,8 @@ Figure RobustnessHistogramFigure(const ControllerDesign& design) {
 
 HtmlReport DesignReport(const ControllerDesign& design, const DesignSources& sources) {
   HtmlReport report("gmaw-design: switched PID current controller");
-  report.AddHeading("Verdict");
-  if (design.meets_spec) {
-    report.AddParagraph("The design meets its specification in the discrete loop the firmware runs "
-                        "and in the switched closed-loop simulation.");
-  } else {
-    report.AddWarning("The design misses its specification (meets_spec false); gmaw-codegen "
-                      "refuses it without --allow-miss.");
-  }
+  report.AddHeading("Summary");
+  AddDesignSummary(report, design);
   report.AddCode(design.message);
   report.AddTable({"input", "path", "sha256"},
                   {{"model", sources.model_path, sources.model_sha256},
@@ -340,6 +501,7 @@ HtmlReport DesignReport(const ControllerDesign& design, const DesignSources& sou
                      "root locus over Kp at the chosen zeros and N (s-plane)");
     report.AddFigure(RootLocusFigure(design, p, DesignDomain::kDiscrete),
                      "root locus of the sampled, delayed loop (z-plane)");
+    report.AddFigure(BodeFigure(design, p), "Bode plot of the loop, margins marked");
     report.AddFigure(ResponseFigure(design, p),
                      "step and ramp responses, and the slope after a phase change");
   }

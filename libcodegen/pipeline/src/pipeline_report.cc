@@ -221,11 +221,42 @@ void WriteMetrics(const std::string& path, const PipelineRun& run) {
   WriteFileAtomically(path, DumpJson(json));
 }
 
+namespace {
+
+// The first screen: the verdict, the gains per phase with their settling
+// against the spec and their margins, and what the firmware build made.
+void AddSummary(HtmlReport& report, const PipelineRun& run) {
+  report.AddHeading("Summary");
+  const bool done = !run.steps.empty() && run.steps.back().exit_status == 0;
+  if (!done && !run.steps.empty()) {
+    report.AddWarning("The run stopped at '" + run.steps.back().name + "': " +
+                      run.steps.back().message);
+  }
+  if (run.design) AddDesignSummary(report, *run.design);
+  const auto size = [&](const char* key) {
+    const auto found = run.firmware.sizes.find(key);
+    return found == run.firmware.sizes.end() ? std::string("-") : std::to_string(found->second);
+  };
+  if (!run.gain_table.empty()) {
+    report.AddParagraph("Firmware: gmaw_fw.elf for " +
+                        (run.machine_name.empty() ? std::string("the template's board")
+                                                  : run.machine_name) +
+                        ", flash " + size("flash_bytes") + " of 32768 bytes, RAM " +
+                        size("ram_bytes") + " of 8192 bytes, " +
+                        Format(run.firmware.instructions_per_step_worst, "%.0f") +
+                        " instructions per control step at most; gain table sha256 " +
+                        Sha256Hex(run.gain_table).substr(0, 16) + ".");
+  }
+}
+
+}  // namespace
+
 void WriteReport(const std::string& path, const PipelineRun& run) {
   HtmlReport report("gmaw: from weld log to firmware");
   report.AddParagraph(std::string("Made by gmaw-pipeline ") + ToolchainVersion() + " from " +
                       std::to_string(run.logs.size()) + " weld log(s) and the spec " +
                       run.options.spec_path + ".");
+  AddSummary(report, run);
   AddSteps(report, run);
   AddMachine(report, run);
   AddData(report, run);

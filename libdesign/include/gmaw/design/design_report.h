@@ -18,6 +18,7 @@
 #include "gmaw/design/controller_design.h"
 #include "gmaw/design/design_file.h"
 #include "gmaw/design/pid_design.h"
+#include "gmaw/design/time_response.h"
 #include "gmaw/report/gnuplot_figure.h"
 #include "gmaw/report/html_report.h"
 
@@ -33,6 +34,34 @@ Figure ClosedLoopTraceFigure(const ControllerDesign& design, double start_s = -1
                              double duration_s = -1);
 // Throws std::invalid_argument if the design carries no robustness result.
 Figure RobustnessHistogramFigure(const ControllerDesign& design);
+
+// The step response's characteristics, from the unit step response of a
+// closed loop:
+//   rise time     from 10 % to 90 % of the final value
+//   overshoot     (max y - y_final) / y_final, 0 when y never passes it
+//   settling      the last instant |y - y_final| > band y_final (0 if never)
+// y_final is the loop's static gain (1 with integral action).
+struct StepCharacteristics {
+  double rise_time_s = 0;      // +infinity: never reaches 90 %
+  double overshoot = 0;        // fraction
+  double settling_time_s = 0;  // within the band; +infinity: not within the response
+};
+StepCharacteristics CharacteristicsOf(const TimeResponse& step, double band);
+
+// The tracking error i_ref - i at the end of a ramp of `duration_s` (the
+// phase's length in the weld, not the infinite-time alpha/Kv).
+double RampErrorAtEnd_A(const TransferFunction& closed_loop, double slope_A_per_s,
+                        double duration_s);
+
+// Bode plot of a phase's loop L = C G in discrete time (the firmware's,
+// up to the Nyquist frequency) and in continuous time: |L| in dB and its
+// phase, the gain and phase crossovers marked with their margins.
+Figure BodeFigure(const ControllerDesign& design, Phase phase);
+
+// What a reader wants first: the verdict, each phase's gains (standard
+// form and the firmware's discrete coefficients), settling against the
+// spec, margins. The pipeline's report opens with it too.
+void AddDesignSummary(HtmlReport& report, const ControllerDesign& design);
 
 // The whole page: verdict, per-phase tables, every figure above.
 HtmlReport DesignReport(const ControllerDesign& design,
