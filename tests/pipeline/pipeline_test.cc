@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -381,6 +382,26 @@ TEST(PipelineOnTheSampleLog, TracksTheSpecifiedRampsInTheSwitchedClosedLoop) {
   EXPECT_NEAR(closed.At("didt_sc_A_per_ms").Number(), 60.0, kDidtTolerance * 60.0);
   EXPECT_NEAR(closed.At("didt_arc_A_per_ms").Number(), 20.0, kDidtTolerance * 20.0);
   EXPECT_GT(closed.At("cycles").Integer(), 10);
+}
+
+// The open- and closed-loop simulations switch by the coupled metal
+// transfer, where the current sets the phases' lengths: the controller's
+// effect on the transfer shows (with independent draws, both runs had the
+// same phase times whatever the controller did). A 5 % difference in the
+// mean arc time is several times its sampling spread over ~60 cycles.
+TEST(PipelineOnTheSampleLog, ShowsTheControllersEffectOnTheMetalTransfer) {
+  const JsonDocument metrics = JsonDocument::Load((kOut / "metrics.json").string());
+  const JsonNode open = metrics.root().At("open_loop_sim");
+  const JsonNode closed = metrics.root().At("closed_loop_sim");
+  const double open_arc_ms = open.At("t_arc_mean_ms").Number();
+  const double closed_arc_ms = closed.At("t_arc_mean_ms").Number();
+  EXPECT_GT(std::fabs(closed_arc_ms - open_arc_ms), 0.05 * open_arc_ms)
+      << "open loop " << open_arc_ms << " ms, closed loop " << closed_arc_ms << " ms";
+  // The open loop, at the logs' E_W, keeps the logs' transfer (the
+  // calibration's operating point): within 15 % of the measured arc time.
+  const double measured_arc_ms = metrics.root().At("measured").At(std::size_t{0})
+                                     .At("t_arc_mean_ms").Number();
+  EXPECT_NEAR(open_arc_ms, measured_arc_ms, 0.15 * measured_arc_ms);
 }
 
 TEST(PipelineOnTheSampleLog, DesignsAndBuildsForTheSamplesMachine) {

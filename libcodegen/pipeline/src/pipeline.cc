@@ -344,10 +344,29 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
       step("simulate",
            [&] {
              const CircuitModel& model = run.identification.identification.model;
+             // Both runs switch by the coupled metal transfer, calibrated at
+             // the logs' mean E_W on the identified model: the current then
+             // drives the phases' lengths, so the closed loop's IVcc and
+             // phase times show what the controller does to the transfer
+             // (with independent draws they would be the open loop's).
+             const double e_w_V = MeanSourceVoltage_V(run.logs);
+             MetalTransferOptions transfer;
+             std::string transfer_note = "coupled metal transfer";
+             try {
+               const CoupledTransferOptions defaults;
+               transfer.coupled = CalibrateCoupledTransfer(
+                   model, e_w_V, RenewalTransferOptions{}, defaults.wire_feed_m_per_s,
+                   defaults.melting_m_per_A_s);
+               transfer.model = TransferModel::kCoupled;
+             } catch (const std::invalid_argument& error) {
+               transfer_note = std::string("renewal metal transfer (the coupled one cannot be "
+                                           "calibrated here: ") + error.what() + ")";
+             }
              ProcessSimulationOptions open_loop;
              open_loop.duration_s = options.closed_loop_duration_s;
              open_loop.seed = options.seed;
-             open_loop.excitation.e_w_V = MeanSourceVoltage_V(run.logs);
+             open_loop.excitation.e_w_V = e_w_V;
+             open_loop.transfer = transfer;
              run.open_loop = SimulateProcess(model, open_loop).log;
              run.open_loop.path = "openloop-sim.csv";
              WriteWeldLog(staging.File("openloop-sim.csv"), run.open_loop);
@@ -356,6 +375,7 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
              ClosedLoopOptions closed_loop;
              closed_loop.duration_s = options.closed_loop_duration_s;
              closed_loop.seed = options.seed;
+             closed_loop.transfer = transfer;
              run.closed_loop = SimulateClosedLoop(model, run.design->controller, closed_loop);
              run.closed_loop->log.path = "closedloop-sim.csv";
              WriteWeldLog(staging.File("closedloop-sim.csv"), run.closed_loop->log);
@@ -364,7 +384,7 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
              std::ostringstream message;
              message << "closed loop dI/dt " << run.closed_loop_metrics.didt_sc_A_per_ms
                      << " A/ms (short circuit), " << run.closed_loop_metrics.didt_arc_A_per_ms
-                     << " A/ms (arc) -> metrics.json";
+                     << " A/ms (arc), " << transfer_note << " -> metrics.json";
              return message.str();
            }) &&
       step("report", [&] {

@@ -10,8 +10,11 @@
 //   5. firmware   the firmware tree built with arm-none-eabi-gcc:
 //                 gmaw_fw.elf/.bin/.hex, map and size report
 //   6. simulate   the identified model in open loop at the logs' mean E_W and
-//                 in the switched closed loop under the new firmware table;
-//                 their metrics side by side (the paper's tables 7 and 9)
+//                 in the switched closed loop under the new firmware table,
+//                 both switched by the coupled metal transfer calibrated at
+//                 that E_W (metal_transfer.h), so that the closed loop's
+//                 phase times show the controller's effect; their metrics
+//                 side by side (the paper's tables 7 and 9)
 //   7. report     report.html
 //
 // Every output is made in a staging folder inside the output folder and
