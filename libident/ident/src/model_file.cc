@@ -96,6 +96,37 @@ Json PhaseJson(const PhaseIdentification& phase) {
   residuals["input_cross_correlation_outside"] = rc.input_cross_correlation_outside;
   json["residuals"] = residuals;
 
+  const ResidualDiagnosis& d = phase.diagnosis;
+  Json diagnosis;
+  diagnosis["spectrum"] = {{"windows", d.spectrum.windows},
+                           {"frequency_Hz", Numbers(d.spectrum.frequency_Hz)},
+                           {"ratio_to_white", Numbers(d.spectrum.ratio)},
+                           {"low_band_Hz", Number(d.spectrum.low_band_Hz)},
+                           {"high_band_Hz", Number(d.spectrum.high_band_Hz)},
+                           {"low_fraction", Number(d.spectrum.low_fraction)},
+                           {"high_fraction", Number(d.spectrum.high_fraction)},
+                           {"low_fraction_white", Number(d.spectrum.low_fraction_white)},
+                           {"high_fraction_white", Number(d.spectrum.high_fraction_white)},
+                           {"peak_frequency_Hz", Number(d.spectrum.peak_frequency_Hz)},
+                           {"peak_ratio", Number(d.spectrum.peak_ratio)},
+                           {"low_frequency_misfit", d.spectrum.low_frequency_misfit},
+                           {"high_frequency_misfit", d.spectrum.high_frequency_misfit}};
+  const ResidualTimeInPhase& t = d.time_in_phase;
+  diagnosis["time_in_phase"] = {{"bin_mean_A", Numbers(t.bin_mean_A)},
+                                {"bin_rms_A", Numbers(t.bin_rms_A)},
+                                {"mean_slope_A", Number(t.mean_slope_A)},
+                                {"mean_trend_t", Number(t.mean_trend_t)},
+                                {"square_slope_A2", Number(t.square_slope_A2)},
+                                {"square_trend_t", Number(t.square_trend_t)},
+                                {"drift", t.drift},
+                                {"growing", t.growing}};
+  diagnosis["delay"] = {
+      {"sum_squares_A2", d.delay.sum_squares_A2.empty() ? Json(nullptr) : Numbers(d.delay.sum_squares_A2)},
+      {"best_samples", d.delay.best_samples},
+      {"lr_statistic", Number(d.delay.lr_statistic)},
+      {"significant", d.delay.significant}};
+  json["diagnosis"] = diagnosis;
+
   const IdentificationExclusions& ex = phase.exclusions;
   json["excluded"] = {{"samples_after_switch", ex.samples_after_switch},
                       {"samples_before_switch", ex.samples_before_switch},

@@ -9,6 +9,7 @@
 #include "ident_problem.h"
 #include "ident_refine.h"
 #include "ident_start.h"
+#include "ident_diagnosis.h"
 #include "ident_statistics.h"
 
 namespace gmaw {
@@ -180,7 +181,11 @@ PhaseIdentification IdentifyPhase(const IdentificationData& data,
   }
 
   ident_internal::ComputeStatistics(model, point, options, &result);
+  ident_internal::DiagnoseResiduals(model, point, &result);
   result.warnings = ident_internal::IdentificationWarnings(result, options);
+  for (std::string& warning : ident_internal::DiagnosisWarnings(result)) {
+    result.warnings.push_back(std::move(warning));
+  }
   summary.solve_time_s = std::chrono::duration<double>(
                              std::chrono::steady_clock::now() - started).count();
   return result;

@@ -79,7 +79,7 @@ CircuitModel ReadCircuitModel(const std::string& path) {
   for (const char* phase : {"short_circuit", "arc"}) {
     RejectUnknownKeys(root.At(phase),
                       {"parameters", "std_error", "relative_std_error", "ci95", "correlation",
-                       "fit", "residuals", "excluded", "solver", "warnings"});
+                       "fit", "residuals", "diagnosis", "excluded", "solver", "warnings"});
   }
   RejectUnknownKeys(sc, {"R1_ohm", "R2_ohm", "C_F"});
   RejectUnknownKeys(arc, {"R_arc_ohm", "E_ac_V"});

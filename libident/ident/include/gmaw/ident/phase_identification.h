@@ -115,6 +115,63 @@ struct ResidualCorrelation {
   bool input_constant = false;
 };
 
+// What the residuals of the current say the model misses, from their
+// statistics alone (ident_diagnosis.h for the rules): where in frequency
+// the misfit lies, how it depends on the time since the phase's onset,
+// and whether the current follows E_W some samples late.
+struct ResidualSpectrum {
+  // Welch's estimate: Hann windows of kSpectrumWindow samples wholly
+  // inside the used samples of a segment, not overlapping, averaged. The
+  // bins k = 0..window/2 at k / (window step); ratio = the bin's power
+  // over the flat level white noise of the same power would give (1 for
+  // white residuals).
+  std::size_t windows = 0;
+  std::vector<double> frequency_Hz;
+  std::vector<double> ratio;
+  double low_band_Hz = 0;   // the low band is below this
+  double high_band_Hz = 0;  // the high band is above this
+  double low_fraction = 0;  // of the residual power in the low band
+  double high_fraction = 0;
+  double low_fraction_white = 0;  // the same for white residuals
+  double high_fraction_white = 0;
+  double peak_frequency_Hz = 0;  // of the largest ratio
+  double peak_ratio = 0;
+  bool low_frequency_misfit = false;
+  bool high_frequency_misfit = false;  // a peak outside the low band
+};
+
+struct ResidualTimeInPhase {
+  // Per bin of tau = n / segment length (kTimeBins bins of [0, 1)): the
+  // mean residual and its rms over every segment.
+  std::vector<double> bin_mean_A;
+  std::vector<double> bin_rms_A;
+  // Each segment's least-squares slope of e and of e^2 on tau; their
+  // t statistics across segments (segments are independent where the
+  // samples within one are not).
+  double mean_slope_A = 0;      // mean over segments of d e / d tau
+  double mean_trend_t = 0;
+  double square_slope_A2 = 0;   // of d e^2 / d tau
+  double square_trend_t = 0;
+  bool drift = false;           // the mean residual moves along the phase
+  bool growing = false;         // the misfit's size changes along the phase
+};
+
+struct ResidualDelay {
+  // The sum of squares with E_W delayed by d samples, d = 0..max (theta
+  // as fitted, each segment's initial current refitted); empty when E_W
+  // is constant.
+  std::vector<double> sum_squares_A2;
+  int best_samples = 0;
+  double lr_statistic = 0;  // N ln(S(0) / S(best))
+  bool significant = false;
+};
+
+struct ResidualDiagnosis {
+  ResidualSpectrum spectrum;
+  ResidualTimeInPhase time_in_phase;
+  ResidualDelay delay;
+};
+
 enum class IdentificationTermination {
   kConverged,
   kNoConvergence,   // Ceres ran out of iterations or time
@@ -145,6 +202,7 @@ struct PhaseIdentification {
   Eigen::MatrixXd correlation;                // of ln(theta)
   FitStatistics fit;
   ResidualCorrelation residuals;  // of the current
+  ResidualDiagnosis diagnosis;    // of the current's residuals
   IdentificationExclusions exclusions;
   std::vector<double> initial_currents_A;  // per segment
   std::vector<std::string> warnings;
