@@ -100,6 +100,10 @@ TEST_F(GmawIdentTool, ValidationAndReportAreWrittenBesideTheModel) {
   const std::string report = ReadFile(Path("r.html"));
   EXPECT_THAT(report, HasSubstr("data:image/svg+xml;base64,"));
   EXPECT_THAT(report, HasSubstr("R_arc_ohm"));
+  // The whole log as envelopes with the fit on the figure, and beside the
+  // middle cycles a zoom on those the model fits worst.
+  EXPECT_THAT(report, HasSubstr("the envelopes of the measured"));
+  EXPECT_THAT(report, HasSubstr("The cycles where the model fits worst"));
 }
 
 TEST_F(GmawIdentTool, ALogWithoutShortCircuitsIsBadInputNamingTheThresholdAndTheVoltagesSeen) {

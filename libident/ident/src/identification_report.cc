@@ -11,9 +11,10 @@
 namespace gmaw {
 namespace {
 
-// Points per trace in the whole-log view: enough for every droplet's peak
-// (DecimateMinMax keeps each bucket's extremes) at a page's width.
-constexpr std::size_t kWholeLogPoints = 3000;
+// Metal-transfer cycles per span of the whole-log envelope: enough that
+// every span holds a whole cycle's peak and trough, so the envelope
+// follows the process, not the spans' phase; between 20 and 300 spans.
+constexpr double kCyclesPerEnvelopeSpan = 3.0;
 // The zoom shows this many metal-transfer cycles, as the paper's figure.
 constexpr double kZoomCycles = 4.0;
 
@@ -72,6 +73,105 @@ FigureSeries Series(const std::string& title, const std::vector<double>& t,
     series.y = std::move(y_kept);
   }
   return series;
+}
+
+// The upper and lower envelopes of y over [begin, end): its maximum and
+// minimum in each of `buckets` equal spans of samples, at the span's
+// middle time. Over a whole log of thousands of cycles a trace is a solid
+// band; its envelope shows where the peaks and troughs go.
+std::pair<FigureSeries, FigureSeries> Envelope(const std::string& title,
+                                               const std::vector<double>& t,
+                                               const std::vector<double>& y, std::size_t begin,
+                                               std::size_t end, std::size_t buckets,
+                                               const std::string& style) {
+  FigureSeries upper{title, {}, {}, style}, lower{"", {}, {}, style};
+  const std::size_t n = end - begin;
+  const std::size_t spans = std::clamp<std::size_t>(buckets, 1, std::max<std::size_t>(1, n));
+  for (std::size_t j = 0; j < spans; ++j) {
+    const std::size_t first = begin + j * n / spans;
+    const std::size_t last = begin + (j + 1) * n / spans;
+    if (last <= first) continue;
+    double hi = -std::numeric_limits<double>::infinity(), lo = -hi;
+    for (std::size_t k = first; k < last; ++k) {
+      if (std::isnan(y[k])) continue;
+      hi = std::max(hi, y[k]);
+      lo = std::min(lo, y[k]);
+    }
+    if (!std::isfinite(hi)) continue;
+    const double mid_s = 0.5 * (t[first] + t[last - 1]);
+    upper.x.push_back(mid_s);
+    upper.y.push_back(hi);
+    lower.x.push_back(mid_s);
+    lower.y.push_back(lo);
+  }
+  return {upper, lower};
+}
+
+// The whole log: the measured and the simulated envelopes (grey, and the
+// model's in colour), the current's fit per phase (100 - NRMSE, %) and the
+// joint voltage's MSE in the titles.
+Figure WholeLogEnvelope(const WeldLog& log, const SimulatedLog& simulated,
+                        const ModelIdentification& id, std::size_t buckets) {
+  const auto fit = [](const PhaseIdentification& phase) {
+    return Num(phase.fit.fit_current_pct, "%.3g") + " %";
+  };
+  const auto mse = [](const PhaseIdentification& phase) {
+    return Num(phase.fit.mse_voltage_V2, "%.3g") + " V^2";
+  };
+  Figure figure;
+  FigurePanel current{"weld current: envelope of each 1/" + std::to_string(buckets) +
+                          " of the log; fit " + fit(id.short_circuit) + " (short circuit), " +
+                          fit(id.arc) + " (arc)",
+                      "time (s)", "i_{w} (A)", {}, {}, {}, false, false, false, {}};
+  FigurePanel voltage{"joint voltage: MSE " + mse(id.short_circuit) + " (short circuit), " +
+                          mse(id.arc) + " (arc)",
+                      "time (s)", "u_{arc} (V)", {}, {}, {}, false, false, false, {}};
+  const auto add = [&](FigurePanel& panel, const std::vector<double>& measured,
+                       const std::vector<double>& model, const std::string& colour) {
+    auto [m_hi, m_lo] = Envelope("measured, max and min", log.time_s, measured, 0, log.size(),
+                                 buckets, "lines lw 2.5 lc rgb '#9e9e9e'");
+    auto [s_hi, s_lo] = Envelope("model, max and min", log.time_s, model, 0, log.size(), buckets,
+                                 "lines lw 1.2 lc rgb '" + colour + "'");
+    panel.series = {m_hi, m_lo, s_hi, s_lo};
+    panel.commands.push_back("set key outside bottom center horizontal");
+  };
+  add(current, log.i_w_A, simulated.current_A, "#c62828");
+  add(voltage, log.u_arc_V, simulated.voltage_V, "#1565c0");
+  figure.panels = {current, voltage};
+  return figure;
+}
+
+// The window of about kZoomCycles cycles from the short circuit whose
+// current residual (model - measured) has the largest rms over its cycle:
+// where the model is worst.
+std::pair<std::size_t, std::size_t> WorstCycleWindow(const WeldLog& log,
+                                                     const SimulatedLog& simulated,
+                                                     const std::vector<PhaseSegment>& segments,
+                                                     const ModelIdentification& id) {
+  const double cycle_s = id.short_circuit.fit.mean_segment_duration_s +
+                         id.arc.fit.mean_segment_duration_s;
+  std::size_t begin = 0;
+  double worst = -1;
+  for (const PhaseSegment& segment : segments) {
+    if (segment.phase != Phase::kShortCircuit) continue;
+    double sum = 0;
+    std::size_t count = 0;
+    for (std::size_t k = segment.begin;
+         k < log.size() && log.time_s[k] < segment.start_s + cycle_s; ++k) {
+      const double e = simulated.current_A[k] - log.i_w_A[k];
+      if (std::isnan(e)) continue;
+      sum += e * e;
+      ++count;
+    }
+    if (count > 0 && sum / count > worst) {
+      worst = sum / count;
+      begin = segment.begin;
+    }
+  }
+  const double end_s = log.time_s[begin] + kZoomCycles * cycle_s;
+  std::size_t end = begin;
+  while (end < log.size() && log.time_s[end] < end_s) ++end;
+  return {begin, end};
 }
 
 Figure Comparison(const WeldLog& log, const SimulatedLog& simulated, std::size_t begin,
@@ -210,8 +310,14 @@ HtmlReport IdentificationReport(const IdentificationResult& result,
     const WeldLog& log = logs.front();
     const SimulatedLog simulated = Simulate(result, logs, 0, options);
     report.AddHeading("Model against the log");
-    report.AddFigure(Comparison(log, simulated, 0, log.size(), 1.0, "time (s)", kWholeLogPoints),
-                     "The whole of " + log.path + ": measured (grey) and simulated from E_W");
+    const double cycle_s =
+        id.short_circuit.fit.mean_segment_duration_s + id.arc.fit.mean_segment_duration_s;
+    const double duration_s = log.time_s.back() - log.time_s.front();
+    const std::size_t spans = static_cast<std::size_t>(std::clamp(
+        cycle_s > 0 ? duration_s / (kCyclesPerEnvelopeSpan * cycle_s) : 300.0, 20.0, 300.0));
+    report.AddFigure(WholeLogEnvelope(log, simulated, id, spans),
+                     "The whole of " + log.path + ": the envelopes of the measured (grey) and "
+                     "simulated (from E_W) traces, the fit per phase in the titles");
     const auto [begin, end] = ZoomWindow(log, id.segments.front(), id);
     if (end > begin + 1) {
       report.AddFigure(Comparison(log, simulated, begin, end, 1e3, "time (ms)", 0),
@@ -227,6 +333,13 @@ HtmlReport IdentificationReport(const IdentificationResult& result,
       report.AddFigure(residuals,
                        "Residuals over the same cycles (the samples next to each switch "
                        "are not in the criterion), and their autocorrelation per phase");
+    }
+    const auto [worst_begin, worst_end] =
+        WorstCycleWindow(log, simulated, id.segments.front(), id);
+    if (worst_end > worst_begin + 1 && worst_begin != begin) {
+      report.AddFigure(Comparison(log, simulated, worst_begin, worst_end, 1e3, "time (ms)", 0),
+                       "The cycles where the model fits worst (the largest rms current "
+                       "residual over a cycle from a short circuit's onset)");
     }
   }
   if (!id.verdict.usable) {
