@@ -23,9 +23,7 @@ void CheckDesignInputsAgainstMachine(const MachineDescription& machine,
   if (!contradiction.empty()) {
     throw InputError(spec_path + " and " + machine_path + ": " + contradiction);
   }
-  const auto differs = [](double a, double b) { return std::fabs(a - b) > 1e-9 * std::fabs(b); };
-  if (differs(model.known.L_H, machine.source.L_H) ||
-      differs(model.known.RL_ohm, machine.source.RL_ohm)) {
+  if (!IsMachineSource(machine, model.known)) {
     char message[300];
     std::snprintf(message, sizeof message,
                   ": the model's known L_H = %g H, RL_ohm = %g ohm are not the machine's "

@@ -69,9 +69,7 @@ void PipelineOptions::ApplyDefaults() {
   }
   if (!machine_path.empty()) machine = ReadMachineDescription(machine_path);
   if (machine && known) {
-    const auto differs = [](double a, double b) { return std::fabs(a - b) > 1e-9 * std::fabs(b); };
-    if (differs(known->L_H, machine->source.L_H) ||
-        differs(known->RL_ohm, machine->source.RL_ohm)) {
+    if (!IsMachineSource(*machine, *known)) {
       std::ostringstream message;
       message << "--known L_H=" << known->L_H << ",RL_ohm=" << known->RL_ohm
               << " contradicts " << machine_path << ": $.source L_H = " << machine->source.L_H

@@ -133,6 +133,11 @@ std::string MachineContradiction(const MachineDescription& machine,
   return {};
 }
 
+bool IsMachineSource(const MachineDescription& machine, const SourceParameters& known) {
+  const auto same = [](double a, double b) { return std::fabs(a - b) <= 1e-9 * std::fabs(b); };
+  return same(known.L_H, machine.source.L_H) && same(known.RL_ohm, machine.source.RL_ohm);
+}
+
 std::string MachineDescriptionJson(const MachineDescription& machine,
                                    const std::string& description) {
   nlohmann::ordered_json json;

@@ -98,6 +98,10 @@ std::string MachineContradiction(const MachineDescription& machine,
                                  double spec_control_rate_Hz, double spec_e_w_min_V,
                                  double spec_e_w_max_V);
 
+// Whether `known` is the machine's source: L_H and RL_ohm equal to 1e-9
+// relative (the same values, written in another number format).
+bool IsMachineSource(const MachineDescription& machine, const SourceParameters& known);
+
 // The document ReadMachineDescription reads back to `machine`, with
 // `description` (omitted when empty) saying what the keys mean.
 std::string MachineDescriptionJson(const MachineDescription& machine,
