@@ -9,6 +9,15 @@
 
 namespace gmaw {
 
+nlohmann::ordered_json AcquisitionToJson(const AcquisitionOptions& a) {
+  return {{"rate_Hz", a.rate_Hz},
+          {"current_noise_sd_A", a.current_noise_sd_A},
+          {"voltage_noise_sd_V", a.voltage_noise_sd_V},
+          {"adc_bits", a.adc_bits},
+          {"current_full_scale_A", a.current_full_scale_A},
+          {"voltage_full_scale_V", a.voltage_full_scale_V}};
+}
+
 namespace {
 
 void Require(bool ok, const char* name, double value, const char* condition) {

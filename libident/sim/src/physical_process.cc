@@ -475,7 +475,6 @@ nlohmann::ordered_json PhysicalTruthToJson(const PhysicalProcessParameters& para
     const double sd = d.size() > 1 ? std::sqrt(m2 / static_cast<double>(d.size() - 1)) : 0.0;
     return nlohmann::ordered_json{{"count", d.size()}, {"mean_s", mean}, {"sd_s", sd}};
   };
-  const AcquisitionOptions& a = options.acquisition;
   nlohmann::ordered_json json;
   json["schema"] = "gmaw-physical-truth/1";
   json["process"] = PhysicalProcessToJson(parameters);
@@ -485,12 +484,7 @@ nlohmann::ordered_json PhysicalTruthToJson(const PhysicalProcessParameters& para
   json["initial_phase"] = PhaseKey(Phase::kArc);
   json["initial_current_A"] = simulation.initial_current_A;
   json["e_w_V"] = options.excitation.e_w_V;
-  json["acquisition"] = {{"rate_Hz", a.rate_Hz},
-                         {"current_noise_sd_A", a.current_noise_sd_A},
-                         {"voltage_noise_sd_V", a.voltage_noise_sd_V},
-                         {"adc_bits", a.adc_bits},
-                         {"current_full_scale_A", a.current_full_scale_A},
-                         {"voltage_full_scale_V", a.voltage_full_scale_V}};
+  json["acquisition"] = AcquisitionToJson(options.acquisition);
   json["peak_current_A"] = simulation.peak_current_A;
   json["saturated_samples"] = {{"current", simulation.current_saturated},
                                {"voltage", simulation.voltage_saturated}};

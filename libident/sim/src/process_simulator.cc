@@ -218,7 +218,6 @@ nlohmann::ordered_json DurationSummary(const std::vector<double>& d) {
 nlohmann::ordered_json ProcessTruthToJson(const ProcessTruth& truth) {
   const CircuitModel& m = truth.model;
   const ProcessSimulationOptions& o = truth.options;
-  const AcquisitionOptions& a = o.acquisition;
   nlohmann::ordered_json json;
   json["schema"] = "gmaw-truth/1";
   json["model"] = {
@@ -241,12 +240,7 @@ nlohmann::ordered_json ProcessTruthToJson(const ProcessTruth& truth) {
   if (o.coupled_calibration_e_w_V > 0 && o.transfer.model == TransferModel::kCoupled) {
     json["transfer"]["calibrated_at_e_w_V"] = o.coupled_calibration_e_w_V;
   }
-  json["acquisition"] = {{"rate_Hz", a.rate_Hz},
-                         {"current_noise_sd_A", a.current_noise_sd_A},
-                         {"voltage_noise_sd_V", a.voltage_noise_sd_V},
-                         {"adc_bits", a.adc_bits},
-                         {"current_full_scale_A", a.current_full_scale_A},
-                         {"voltage_full_scale_V", a.voltage_full_scale_V}};
+  json["acquisition"] = AcquisitionToJson(o.acquisition);
   json["saturated_samples"] = {{"current", truth.current_saturated},
                                {"voltage", truth.voltage_saturated}};
   json["durations"] = {

@@ -38,6 +38,8 @@
 
 #include <cstdint>
 
+#include <nlohmann/json.hpp>
+
 #include "gmaw/core/random.h"
 
 namespace gmaw {
@@ -61,6 +63,11 @@ struct AcquisitionOptions {
     return static_cast<double>(k) / rate_Hz;
   }
 };
+
+// The options as a truth file records them: { "rate_Hz", "current_noise_sd_A",
+// "voltage_noise_sd_V", "adc_bits", "current_full_scale_A",
+// "voltage_full_scale_V" }.
+nlohmann::ordered_json AcquisitionToJson(const AcquisitionOptions& a);
 
 struct AcquiredSample {
   double e_w_V = 0;
