@@ -24,6 +24,10 @@ option(GMAW_BUILD_TESTS "Build the tests" ON)
 option(GMAW_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(GMAW_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(GMAW_BUILD_FIRMWARE "Cross-compile the firmware (needs gcc-arm-none-eabi)" ON)
+# The tools, the pipeline part and their suites (processes and command
+# lines). Off in the sanitizer stage, which covers the parts through their
+# own suites; the release stage runs the tools' suites.
+option(GMAW_BUILD_TOOLS "Build the command-line tools, the pipeline and their tests" ON)
 
 include(GNUInstallDirs)
 include(cmake/GmawWarnings.cmake)
@@ -52,7 +56,9 @@ add_subdirectory(firmware_template/controller)
 add_subdirectory(libident)
 add_subdirectory(libdesign)
 add_subdirectory(libcodegen)
-add_subdirectory(apps)
+if(GMAW_BUILD_TOOLS)
+  add_subdirectory(apps)
+endif()
 
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gmaw/data)
 install(DIRECTORY firmware_template/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gmaw/firmware_template

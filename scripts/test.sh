@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The test command: installs what is missing, builds gmaw (with warnings as
-# errors) and runs every test; then the same tests under AddressSanitizer
-# and UndefinedBehaviorSanitizer; then the readers' fuzzers (the weld log,
+# errors) and runs every test; then the parts' suites under AddressSanitizer
+# and UndefinedBehaviorSanitizer (clang); then the readers' fuzzers (the weld log,
 # model, spec, gains and design JSON) for a bounded time shared among them
 # (GMAW_FUZZ_SECONDS, 60 s in all), with their past crash inputs as
 # regression tests. Each stage is a preset of CMakePresets.json, so a

@@ -1,10 +1,10 @@
 # One test executable per part: tests/PART/*_test.cc make gmaw_PART_tests,
 # linked against that part and what its tests drive. Helpers shared by the
-# suites are in tests/testing/. Every test is discovered by ctest and
+# suites are in tests/testing/. Every GoogleTest suite is one ctest test,
 # labelled with its part; the parts whose suites run in seconds also carry
 # the label "quick" (ctest -L quick: the developer's inner loop).
 find_package(GTest REQUIRED)
-include(GoogleTest)
+include(${PROJECT_SOURCE_DIR}/cmake/GmawTestSuites.cmake)
 
 # Through the precompiled header, GCC 12 also reports -Wstringop-overflow
 # and -Warray-bounds inside libstdc++ for `"literal" + std::string` (the
@@ -15,9 +15,9 @@ function(gmaw_test_warnings target)
   endif()
 endfunction()
 
-# gmaw_test_suite(PART [QUICK] LINK target... [FILTER gtest-filter])
+# gmaw_test_suite(PART [QUICK] LINK target... [EXCLUDE suite...])
 function(gmaw_test_suite part)
-  cmake_parse_arguments(SUITE "QUICK" "FILTER" "LINK" ${ARGN})
+  cmake_parse_arguments(SUITE "QUICK" "" "LINK;EXCLUDE" ${ARGN})
   set(target gmaw_${part}_tests)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*_test.cc)
   add_executable(${target} ${sources})
@@ -26,6 +26,10 @@ function(gmaw_test_suite part)
   target_compile_definitions(${target} PRIVATE
     GMAW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GMAW_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(GMAW_SANITIZE)
+    # For the few tests that take a subset of their cases under the sanitizers.
+    target_compile_definitions(${target} PRIVATE GMAW_SANITIZER_BUILD=1)
+  endif()
   # The tests' own code needs no more than -O1 (the parts under test keep
   # their build type's optimisation): at -O3 the assertions' and CLI11's
   # inline code took a third more of the suites' compile time.
@@ -49,16 +53,11 @@ function(gmaw_test_suite part)
   if(SUITE_QUICK)
     list(APPEND labels quick)
   endif()
-  set(filter "")
-  if(SUITE_FILTER)
-    set(filter TEST_FILTER ${SUITE_FILTER})
-  endif()
   # A test that hangs (an unbounded search, a reader waiting for a writer)
-  # fails at its TIMEOUT: the longest runs some seconds in release and a
+  # fails at its TIMEOUT: the longest suite runs a minute in release and a
   # few minutes under the sanitizers.
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 ${filter}
-    PROPERTIES LABELS "${labels}" TIMEOUT 900
-               ENVIRONMENT "GMAW_BIN_DIR=${PROJECT_BINARY_DIR}/apps")
+  gmaw_add_test_suites(${target} EXCLUDE ${SUITE_EXCLUDE} LABELS ${labels} TIMEOUT 900
+    ENVIRONMENT "GMAW_BIN_DIR=${PROJECT_BINARY_DIR}/apps")
 endfunction()
 
 gmaw_test_suite(core QUICK LINK gmaw::core)
@@ -71,13 +70,15 @@ target_include_directories(gmaw_controller_tests PRIVATE ${PROJECT_SOURCE_DIR}/f
 gmaw_test_suite(ident LINK gmaw::ident gmaw::sim)
 gmaw_test_suite(design LINK gmaw::design)
 gmaw_test_suite(codegen QUICK LINK gmaw::codegen)
-# The tools' option parsers (apps/*_cli.h) are tested without a process,
-# and the tools themselves as processes.
-gmaw_test_suite(tools LINK gmaw::pipeline CLI11::CLI11)
-target_include_directories(gmaw_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
-# The checks of the main job's outputs run after it (fixture below).
-gmaw_test_suite(pipeline LINK gmaw::pipeline CLI11::CLI11 FILTER "-PipelineOnTheSampleLog.*")
-target_include_directories(gmaw_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+if(GMAW_BUILD_TOOLS)
+  # The tools' option parsers (apps/*_cli.h) are tested without a process,
+  # and the tools themselves as processes.
+  gmaw_test_suite(tools LINK gmaw::pipeline CLI11::CLI11)
+  target_include_directories(gmaw_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+  # The checks of the main job's outputs run after it (fixture below).
+  gmaw_test_suite(pipeline LINK gmaw::pipeline CLI11::CLI11 EXCLUDE PipelineOnTheSampleLog)
+  target_include_directories(gmaw_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+endif()
 
 # The main job on the sample log, as a fixture for the checks of its
 # outputs (pipeline tests) and of its report in a real browser. It needs the
@@ -108,7 +109,6 @@ if(TARGET gmaw-pipeline AND TARGET gmaw_firmware)
   set_tests_properties(install_and_run PROPERTIES LABELS firmware TIMEOUT 600 RUN_SERIAL ON)
   set_property(TARGET gmaw_pipeline_tests APPEND PROPERTY COMPILE_DEFINITIONS
     GMAW_PIPELINE_SAMPLE_DIR="${GMAW_PIPELINE_SAMPLE_DIR}")
-  gtest_discover_tests(gmaw_pipeline_tests DISCOVERY_TIMEOUT 60 TEST_SUFFIX .sample
-    TEST_FILTER "PipelineOnTheSampleLog.*"
-    PROPERTIES FIXTURES_REQUIRED pipeline_sample LABELS "pipeline;firmware")
+  gmaw_add_test_suites(gmaw_pipeline_tests SUFFIX .sample ONLY PipelineOnTheSampleLog
+    FIXTURES_REQUIRED pipeline_sample LABELS pipeline firmware TIMEOUT 900)
 endif()

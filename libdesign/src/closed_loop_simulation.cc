@@ -361,6 +361,8 @@ void SimulateClosedLoop(WeldPlant& plant, const ControllerConfig& config,
   std::vector<SwitchingInstant> step_switches;
   std::size_t log_index = 0;
   std::size_t until_log = 0;
+  double e_w_interval_sum_V = 0;
+  std::size_t e_w_interval_steps = 0;
 
   for (std::size_t k = 0; k < n; ++k) {
     // 1, 2: the controller's ADC samples the plant at t_k, the core steps.
@@ -395,15 +397,24 @@ void SimulateClosedLoop(WeldPlant& plant, const ControllerConfig& config,
     }
     recorder.Add(t_k, i_true, u_true,
                  now == Phase::kArc && controller.reference_A() <= config.arc_floor_current_A);
+    // The log: i and u as sampled at its instants, E_W the mean of what
+    // the source applied over the log interval that begins there (the
+    // plant's input, which a point sample of a faster loop's E_W is not).
     if (until_log == 0) {
       log.time_s[log_index] = t_k;
-      log.e_w_V[log_index] = e_w;
       log.i_w_A[log_index] = sample.i_w_A;
       log.u_arc_V[log_index] = sample.u_arc_V;
       ++log_index;
       until_log = decimation;
     }
     --until_log;
+    e_w_interval_sum_V += e_w;
+    ++e_w_interval_steps;
+    if (until_log == 0 || k + 1 == n) {
+      log.e_w_V[log_index - 1] = e_w_interval_sum_V / static_cast<double>(e_w_interval_steps);
+      e_w_interval_sum_V = 0;
+      e_w_interval_steps = 0;
+    }
 
     // 4: the plant over the period, its phase ends exact (weld_plant.h).
     for (int s = 0; s < substeps; ++s) {

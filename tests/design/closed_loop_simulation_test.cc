@@ -104,6 +104,40 @@ TEST_F(ClosedLoopTest, LoggedEWIsTheCoresOutputOnTheLoggedSamplesDelayed) {
   }
 }
 
+TEST_F(ClosedLoopTest, ALogSlowerThanTheLoopHoldsTheMeanEWOfEachInterval) {
+  // The run does not depend on the log rate (the ADC samples at the
+  // control rate): logging every 2nd and every 4th period must give the
+  // full-rate log's i and u at those periods, and E_W averaged over the
+  // periods each log interval spans (the last one over those the run has),
+  // not the E_W of its first period.
+  ClosedLoopOptions full_options = Options();
+  full_options.duration_s = 0.05;
+  full_options.log_rate_Hz = table_.control_rate_Hz;
+  const WeldLog full = SimulateClosedLoop(model_, table_, full_options).log;
+  for (const std::size_t decimation : {2u, 3u, 4u}) {
+    ClosedLoopOptions options = full_options;
+    options.log_rate_Hz = table_.control_rate_Hz / static_cast<double>(decimation);
+    const WeldLog slow = SimulateClosedLoop(model_, table_, options).log;
+    ASSERT_EQ(slow.size(), (full.size() + decimation - 1) / decimation);
+    std::size_t differs_from_point_sample = 0;
+    for (std::size_t j = 0; j < slow.size(); ++j) {
+      const std::size_t first = j * decimation;
+      const std::size_t end = std::min(first + decimation, full.size());
+      double sum_V = 0;
+      for (std::size_t k = first; k < end; ++k) sum_V += full.e_w_V[k];
+      ASSERT_EQ(slow.time_s[j], full.time_s[first]) << "sample " << j;
+      ASSERT_EQ(slow.i_w_A[j], full.i_w_A[first]) << "sample " << j;
+      ASSERT_EQ(slow.u_arc_V[j], full.u_arc_V[first]) << "sample " << j;
+      // The same sum in the same order: equal to the last bit.
+      ASSERT_EQ(slow.e_w_V[j], sum_V / static_cast<double>(end - first))
+          << "decimation " << decimation << ", sample " << j;
+      differs_from_point_sample += slow.e_w_V[j] != full.e_w_V[first];
+    }
+    // The controller moves E_W every period: the mean is not the point sample.
+    EXPECT_GT(differs_from_point_sample, slow.size() / 2) << "decimation " << decimation;
+  }
+}
+
 TEST_F(ClosedLoopTest, ATrackingControllerGivesTheRampsSlopes) {
   // The goal for the switched loop: dI/dt within 2 % of +60 and
   // -20 A/ms, as gmaw-metrics measures the log and on the true current,

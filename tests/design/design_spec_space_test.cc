@@ -94,12 +94,18 @@ Outcome Design(const nlohmann::json& spec_json, std::string* detail) {
   }
 }
 
-// Under AddressSanitizer each design runs several times slower: the first
-// third of the same seeded draws keeps the sanitizer stage's time.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr int kRandomSpecs = 8;
+// Under AddressSanitizer each design runs several times slower: the
+// sanitizer stage, which looks for memory and undefined-behaviour faults
+// rather than for a rate or spec that misses, takes the first sixth of the
+// same seeded draws, and of the rates those that take the log's every
+// path (the log at the control rate below 50 kHz, a rate 50 kHz does not
+// divide, a log every 4th period).
+#if defined(GMAW_SANITIZER_BUILD)
+constexpr int kRandomSpecs = 4;
+constexpr double kControlRates_Hz[] = {10e3, 45e3, 200e3};
 #else
 constexpr int kRandomSpecs = 24;
+constexpr double kControlRates_Hz[] = {10e3, 20e3, 25e3, 40e3, 45e3, 50e3, 100e3, 200e3};
 #endif
 
 TEST(DesignSpecSpace, EveryRandomSpecDesignsOrIsRefusedInBoundedTime) {
@@ -116,7 +122,7 @@ TEST(DesignSpecSpace, EveryRandomSpecDesignsOrIsRefusedInBoundedTime) {
 }
 
 TEST(DesignSpecSpace, EveryControlRateFrom10To200kHzIsVerified) {
-  for (const double rate : {10e3, 20e3, 25e3, 40e3, 45e3, 50e3, 100e3, 200e3}) {
+  for (const double rate : kControlRates_Hz) {
     ControlSpec spec = ReadControlSpec(kData + "spec-paper.json");
     spec.control_rate_Hz = rate;
     ControllerDesignOptions options = QuickDesign();

@@ -26,9 +26,13 @@
 // E_W at the arc's steady voltage for it, E_ac + (R_L + R_arc) i, and the
 // controller reset to the arc with that E_W: the first arc is whole.
 //
-// The log is what the firmware sees: its samples i_k, u_k and the applied
-// E_W,k at every `control_rate_Hz / log_rate_Hz`-th period (the log rate
-// must divide the control rate).
+// The log is what the firmware sees: its samples i_k, u_k at every
+// `control_rate_Hz / log_rate_Hz`-th period (the log rate must divide the
+// control rate), and with each the mean of the E_W,k applied over the log
+// interval that begins there. The mean, not the E_W of that one period: a
+// log slower than the loop that point-sampled E_W would hold a source
+// voltage the plant never saw, and a model fitted to it would be wrong
+// (the identification reads E_W as held over each log interval).
 //
 // Results, judged on the phases that begin and end inside the run:
 // - dI/dt per phase: gmaw-metrics' measure (weld_metrics.h, INTERFACES.md)
