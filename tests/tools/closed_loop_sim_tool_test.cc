@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <iomanip>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -83,6 +85,28 @@ TEST_F(ClosedLoopSimTool, WritesTheClosedLoopLogAtTheRequestedRateWithItsRecord)
   EXPECT_NO_THROW(record.root().RequireSchema("gmaw-closed-loop/1"));
   const ControllerConfig recorded = ControllerConfigFromJson(record.root().At("controller"));
   EXPECT_EQ(std::memcmp(&recorded, &table_, sizeof recorded), 0);
+}
+
+TEST_F(ClosedLoopSimTool, ALogAtHalfTheControlRateIsIdentifiedWithWhiteResiduals) {
+  // The 100 kHz loop logged at 50 kHz: the log's E_W is the mean over each
+  // 20 us interval, what the circuit integrated, so the circuit's own model
+  // explains the logged current to the noise (with E_W point-sampled, every
+  // one of the 20 lags of both phases fell outside the band).
+  ASSERT_EQ(RunTool("--model '" + kModel + "' --design '" + Path("design.json") +
+                    "' --duration-s 0.5 --rate-Hz 50000 --seed 3 -o '" + Path("log.csv") + "'"),
+            kExitOk);
+  const nlohmann::ordered_json paper_known = JsonDocument::Load(kModel).json()["known"];
+  std::ostringstream known;
+  known << std::setprecision(17) << "L_H=" << paper_known["L_H"].get<double>()
+        << ",RL_ohm=" << paper_known["RL_ohm"].get<double>();
+  ASSERT_EQ(testing::RunShell("'" + testing::BinDir() + "/gmaw-ident' '" + Path("log.csv") +
+                              "' --known " + known.str() + " -o '" + Path("model.json") +
+                              "' > /dev/null 2>&1"),
+            kExitOk);
+  const JsonDocument model = JsonDocument::Load(Path("model.json"));
+  for (const char* phase : {"short_circuit", "arc"}) {
+    EXPECT_TRUE(model.json()[phase]["residuals"]["white"].get<bool>()) << phase;
+  }
 }
 
 TEST_F(ClosedLoopSimTool, ADesignWithoutAUsableControllerIsBadInputNamingItsPath) {
