@@ -47,6 +47,12 @@ function(gmaw_test_suite part)
     gmaw_test_warnings(gmaw_test_pch)
   endif()
   target_precompile_headers(${target} REUSE_FROM gmaw_test_pch)
+  # A part's test files are compiled a few at a time as one unit: the
+  # templates they share (GoogleTest's, the JSON library's, Eigen's) are
+  # then instantiated and optimised once per batch instead of once per
+  # file, most of the suites' compile time. Each file's helpers have
+  # names of their own for it; the shared ones are in tests/testing/.
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
   gmaw_warnings(${target})
   gmaw_test_warnings(${target})
   set(labels ${part})

@@ -74,6 +74,14 @@ PhaseSpec ReadPhaseSpec(const JsonNode& node, Phase phase) {
     spec.settling_band = InOpenUnitInterval(*band);
     NumberInRange(*band, kSpecRanges.settling_band_min, kSpecRanges.settling_band_max, "");
   }
+  if (const auto overshoot = node.Find("overshoot_max")) {
+    spec.overshoot_max = overshoot->NonNegativeNumber();
+    NumberInRange(*overshoot, 0, kSpecRanges.overshoot_max_max, "");
+  }
+  if (const auto rise = FindSi(node, "rise_time_max_s")) {
+    spec.rise_time_max_s = rise->PositiveNumber();
+    NumberInRange(*rise, kSpecRanges.rise_time_max_min_s, kSpecRanges.rise_time_max_max_s, "s");
+  }
   const JsonNode ramp = AtSi(node, "ramp_A_per_s");
   spec.ramp_A_per_s = ramp.Number();
   if (short_circuit && !(spec.ramp_A_per_s > 0)) {
@@ -93,7 +101,8 @@ PhaseSpec ReadPhaseSpec(const JsonNode& node, Phase phase) {
   // The arc's keys are checked once its floor is read (a floor in another
   // unit is a unit violation first).
   if (short_circuit) {
-    RejectUnknownKeys(node, {"settling_time_s", "settling_band", "ramp_A_per_s"});
+    RejectUnknownKeys(node, {"settling_time_s", "settling_band", "ramp_A_per_s",
+                             "overshoot_max", "rise_time_max_s"});
   }
   return spec;
 }
@@ -204,7 +213,8 @@ ControlSpec ReadControlSpec(const JsonNode& root) {
     spec.floor_current_A = floor->NonNegativeNumber();
     NumberInRange(*floor, 0, kSpecRanges.floor_current_max_A, "A");
   }
-  RejectUnknownKeys(arc, {"settling_time_s", "settling_band", "ramp_A_per_s", "floor_current_A"});
+  RejectUnknownKeys(arc, {"settling_time_s", "settling_band", "ramp_A_per_s", "overshoot_max",
+                          "rise_time_max_s", "floor_current_A"});
   SwitchingSpec& w = spec.switching;
   w.short_circuit_gradient_A_per_s = 0.25 * spec.short_circuit.ramp_A_per_s;
   if (const auto switching = root.Find("switching")) {
@@ -265,6 +275,8 @@ nlohmann::ordered_json ControlSpecToJson(const ControlSpec& spec) {
     json["settling_time_s"] = p.settling_time_s;
     json["settling_band"] = p.settling_band;
     json["ramp_A_per_s"] = p.ramp_A_per_s;
+    if (std::isfinite(p.overshoot_max)) json["overshoot_max"] = p.overshoot_max;
+    if (std::isfinite(p.rise_time_max_s)) json["rise_time_max_s"] = p.rise_time_max_s;
     return json;
   };
   nlohmann::ordered_json json;

@@ -155,6 +155,12 @@ Json PhaseDesignToJson(const PhaseDesign& d,
   j["spec"]["settling_time_s"] = d.discrete_loop.spec.settling_time_s;
   j["spec"]["settling_band"] = d.discrete_loop.spec.settling_band;
   j["spec"]["ramp_A_per_s"] = d.discrete_loop.spec.ramp_A_per_s;
+  if (std::isfinite(d.discrete_loop.spec.overshoot_max)) {
+    j["spec"]["overshoot_max"] = d.discrete_loop.spec.overshoot_max;
+  }
+  if (std::isfinite(d.discrete_loop.spec.rise_time_max_s)) {
+    j["spec"]["rise_time_max_s"] = d.discrete_loop.spec.rise_time_max_s;
+  }
   j["continuous"] = LoopAnalysisToJson(d.continuous_loop);
   j["discrete"] = LoopAnalysisToJson(d.discrete_loop);
   auto& c = j["discrete"]["coefficients"];
@@ -162,6 +168,11 @@ Json PhaseDesignToJson(const PhaseDesign& d,
   c["b_i"] = static_cast<double>(coefficients.pid.b_i);
   c["a_d"] = static_cast<double>(coefficients.pid.a_d);
   c["b_d"] = static_cast<double>(coefficients.pid.b_d);
+  auto& step = j["discrete"]["step"];
+  step["rise_time_s"] = Number(d.step.rise_time_s);
+  step["overshoot"] = Number(d.step.overshoot);
+  step["settling_time_s"] = Number(d.step.settling_time_s);
+  step["meets_spec"] = d.meets_step;
   j["settling_margin_s"] = Number(d.settling_margin_s);
   if (!d.meets_spec && d.continuous_design) {
     j["fastest_settling_time_s"] = Number(d.fastest_settling_time_s);

@@ -224,32 +224,6 @@ Figure ResponseFigure(const ControllerDesign& design, Phase phase) {
   return figure;
 }
 
-StepCharacteristics CharacteristicsOf(const TimeResponse& step, double band) {
-  StepCharacteristics c;
-  if (step.output.empty()) throw std::invalid_argument("CharacteristicsOf: an empty response");
-  const double final_value = step.output.back();
-  if (!(std::isfinite(final_value) && final_value > 0)) {
-    c.rise_time_s = c.settling_time_s = std::numeric_limits<double>::infinity();
-    c.overshoot = std::numeric_limits<double>::quiet_NaN();
-    return c;
-  }
-  double t10 = -1, t90 = -1, peak = -std::numeric_limits<double>::infinity();
-  c.settling_time_s = 0;
-  for (std::size_t k = 0; k < step.output.size(); ++k) {
-    const double y = step.output[k];
-    if (t10 < 0 && y >= 0.1 * final_value) t10 = step.time_s[k];
-    if (t90 < 0 && y >= 0.9 * final_value) t90 = step.time_s[k];
-    peak = std::max(peak, y);
-    if (std::fabs(y - final_value) > band * final_value) {
-      c.settling_time_s = k + 1 < step.time_s.size() ? step.time_s[k + 1]
-                                                      : std::numeric_limits<double>::infinity();
-    }
-  }
-  c.rise_time_s = t90 >= 0 ? t90 - t10 : std::numeric_limits<double>::infinity();
-  c.overshoot = std::max(0.0, (peak - final_value) / final_value);
-  return c;
-}
-
 double RampErrorAtEnd_A(const TransferFunction& closed_loop, double slope_A_per_s,
                         double duration_s) {
   const TimeResponse ramp = RampResponse(closed_loop, slope_A_per_s, duration_s);
@@ -352,26 +326,29 @@ void AddDesignSummary(HtmlReport& report, const ControllerDesign& design) {
                      Fixed(c.pid.a_d, 6), Fixed(c.pid.b_d, 6)});
     const LoopAnalysis& a = d.discrete_loop;
     const PhaseSpec& spec = design.spec.phase(p);
-    const StepCharacteristics step =
-        CharacteristicsOf(StepResponse(ClosedLoop(a.open_loop), 4 * spec.settling_time_s),
-                          spec.settling_band);
+    const StepCharacteristics& step = d.step;
     const double phase_s = TypicalPhaseDuration_s(design, p);
-    loops.push_back({PhaseName(p), Us(step.rise_time_s),
-                     Fixed(100 * step.overshoot, 3) + " %",
+    const auto asked = [](double bound, const std::string& text) {
+      return std::isfinite(bound) ? " (at most " + text + ")" : std::string(" (not asked)");
+    };
+    loops.push_back({PhaseName(p),
+                     Us(step.rise_time_s) + asked(spec.rise_time_max_s, Us(spec.rise_time_max_s)),
+                     Fixed(100 * step.overshoot, 3) + " %" +
+                         asked(spec.overshoot_max, Fixed(100 * spec.overshoot_max, 3) + " %"),
                      Us(a.settling_time_from_response_s) + " / " + Us(a.settling_time_after_switch_s),
                      Us(spec.settling_time_s),
                      Fixed(RampErrorAtEnd_A(ClosedLoop(a.open_loop), spec.ramp_A_per_s, phase_s), 3) +
                          " A after " + Fixed(phase_s * 1e3, 3) + " ms",
                      Fixed(a.margins.gain_margin_dB, 3), Fixed(a.margins.phase_margin_deg, 3),
                      Fixed(a.margins.peak_sensitivity, 3),
-                     a.meets_settling ? "yes" : "NO"});
+                     d.meets_spec ? "yes" : "NO"});
   }
   report.AddTable({"phase", "Kp (V/A)", "Ti", "Td", "N", "firmware Kp", "b_i", "a_d", "b_d"}, gains,
                   "the gains: standard form with filtered derivative, and the discrete "
                   "coefficients the firmware runs (" + std::string(controller::kDiscretisation) + ")");
   report.AddTable({"phase", "rise (10-90 %)", "overshoot", "settling: step / after a switch",
                    "asked", "ramp error at the phase's end", "GM (dB)", "PM (deg)", "Ms",
-                   "meets settling"},
+                   "meets the spec"},
                   loops,
                   "the discrete loop at " + Fixed(design.spec.control_rate_Hz, 8) +
                       " Hz with " + std::to_string(design.spec.computation_delay_samples) +

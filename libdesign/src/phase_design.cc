@@ -18,9 +18,26 @@ constexpr double kRateResolution = 0.02;
 // A discrete settling time is a sum of sample times: rounding.
 constexpr double kRounding = 1e-9;
 
+// The step response followed over this many settling times asked, for its
+// overshoot and rise (as the report draws it).
+constexpr double kStepWindow = 4.0;
+
 void Judge(PhaseDesign* d) {
   const PhaseSpec& spec = d->discrete_loop.spec;
-  d->meets_spec = d->discrete_loop.meets_settling;
+  d->step = d->discrete_loop.stable
+                ? CharacteristicsOf(StepResponse(ClosedLoop(d->discrete_loop.open_loop),
+                                                 kStepWindow * spec.settling_time_s),
+                                    spec.settling_band)
+                : StepCharacteristics{std::numeric_limits<double>::infinity(), kNaN,
+                                      std::numeric_limits<double>::infinity()};
+  // A bound not asked (NaN) is met; an overshoot that cannot be measured
+  // (NaN: no positive final value) meets none asked.
+  const bool overshoot_ok = !std::isfinite(spec.overshoot_max) ||
+                            d->step.overshoot <= spec.overshoot_max + kRounding;
+  const bool rise_ok = !std::isfinite(spec.rise_time_max_s) ||
+                       d->step.rise_time_s <= spec.rise_time_max_s + kRounding;
+  d->meets_step = overshoot_ok && rise_ok;
+  d->meets_spec = d->discrete_loop.meets_settling && d->meets_step;
   d->settling_margin_s =
       spec.settling_time_s - std::max(d->discrete_loop.settling_time_from_response_s,
                                       d->discrete_loop.settling_time_after_switch_s);
@@ -43,11 +60,24 @@ std::string Summary(const PhaseDesign& d) {
     out << "the discrete loop settles in " << FormatMicroseconds(z.settling_time_from_response_s)
         << " (after a phase change: " << FormatMicroseconds(z.settling_time_after_switch_s)
         << ") against " << FormatMicroseconds(z.spec.settling_time_s) << " ("
-        << (d.meets_spec ? "meets the spec with " : "misses the spec by ")
+        << (z.meets_settling ? "meets the spec with " : "misses the spec by ")
         << FormatMicroseconds(std::abs(d.settling_margin_s))
-        << (d.meets_spec ? " to spare" : "") << "), Ms "
+        << (z.meets_settling ? " to spare" : "") << "), Ms "
         << z.margins.peak_sensitivity << ", gain margin " << z.margins.gain_margin_dB
         << " dB, phase margin " << z.margins.phase_margin_deg << " deg";
+  }
+  if (std::isfinite(z.spec.overshoot_max)) {
+    out << "; step overshoot " << 100 * d.step.overshoot << " % against at most "
+        << 100 * z.spec.overshoot_max << " %"
+        << (d.step.overshoot <= z.spec.overshoot_max + kRounding ? "" : " (misses: a slower "
+            "settling time asked, or a larger settling band, leaves the search room for "
+            "less overshoot)");
+  }
+  if (std::isfinite(z.spec.rise_time_max_s)) {
+    out << "; step rise (10-90 %) " << FormatMicroseconds(d.step.rise_time_s)
+        << " against at most " << FormatMicroseconds(z.spec.rise_time_max_s)
+        << (d.step.rise_time_s <= z.spec.rise_time_max_s + kRounding ? "" : " (misses: a "
+            "shorter settling time asked makes the search choose a faster loop)");
   }
   if (!d.meets_spec && std::isfinite(d.fastest_settling_time_s)) {
     out << "; the fastest settling at " << std::llround(1 / z.sample_time_s)
@@ -142,7 +172,7 @@ PhaseDesign DesignPhase(const CircuitModel& model, Phase phase,
   d.continuous_loop =
       AnalyseContinuousLoop(model, phase, d.gains, spec, options.verification);
   Judge(&d);
-  if (!d.meets_spec) {
+  if (!d.discrete_loop.meets_settling) {
     // The least-noise search found nothing within its margins: the
     // fastest PID at this rate, if it settles sooner, is the closer miss
     // (or meets the spec without the margins).
@@ -157,7 +187,7 @@ PhaseDesign DesignPhase(const CircuitModel& model, Phase phase,
           AnalyseContinuousLoop(model, phase, d.gains, spec, options.verification);
       Judge(&d);
     }
-    if (!d.meets_spec) {
+    if (!d.discrete_loop.meets_settling) {
       d.fastest_settling_time_s = VerifiedSettling_s(model, phase, d.gains, spec, options);
       d.control_rate_that_meets_Hz = RateThatMeets(model, phase, spec, options, d.gains);
     } else {

@@ -386,4 +386,30 @@ double SettlingTime_s(const TransferFunction& closed_loop,
   return settled_from;
 }
 
+StepCharacteristics CharacteristicsOf(const TimeResponse& step, double band) {
+  StepCharacteristics c;
+  if (step.output.empty()) throw std::invalid_argument("CharacteristicsOf: an empty response");
+  const double final_value = step.output.back();
+  if (!(std::isfinite(final_value) && final_value > 0)) {
+    c.rise_time_s = c.settling_time_s = std::numeric_limits<double>::infinity();
+    c.overshoot = std::numeric_limits<double>::quiet_NaN();
+    return c;
+  }
+  double t10 = -1, t90 = -1, peak = -std::numeric_limits<double>::infinity();
+  c.settling_time_s = 0;
+  for (std::size_t k = 0; k < step.output.size(); ++k) {
+    const double y = step.output[k];
+    if (t10 < 0 && y >= 0.1 * final_value) t10 = step.time_s[k];
+    if (t90 < 0 && y >= 0.9 * final_value) t90 = step.time_s[k];
+    peak = std::max(peak, y);
+    if (std::fabs(y - final_value) > band * final_value) {
+      c.settling_time_s = k + 1 < step.time_s.size() ? step.time_s[k + 1]
+                                                      : std::numeric_limits<double>::infinity();
+    }
+  }
+  c.rise_time_s = t90 >= 0 ? t90 - t10 : std::numeric_limits<double>::infinity();
+  c.overshoot = std::max(0.0, (peak - final_value) / final_value);
+  return c;
+}
+
 }  // namespace gmaw

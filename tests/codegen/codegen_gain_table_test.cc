@@ -20,14 +20,15 @@
 #include "gmaw/core/file_io.h"
 #include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
+#include "testing/data_dir.h"
 
 namespace gmaw {
 namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kData = std::string(GMAW_SOURCE_DIR) + "/data/";
-const std::string kFixture =
+using testing::kData;
+const std::string kGainTableFixture =
     std::string(GMAW_SOURCE_DIR) + "/tests/golden/design-fixture-paper-5pct.json";
 
 ControllerConfig PaperConfig() {
@@ -42,7 +43,7 @@ float LiteralValue(const std::string& literal) { return std::strtof(literal.c_st
 
 // The fixture with one change, written to a scratch file.
 std::string FixtureWith(const std::function<void(nlohmann::ordered_json&)>& change) {
-  nlohmann::ordered_json design = nlohmann::ordered_json::parse(ReadFile(kFixture));
+  nlohmann::ordered_json design = nlohmann::ordered_json::parse(ReadFile(kGainTableFixture));
   change(design);
   static int count = 0;
   const std::string path = ::testing::TempDir() + "codegen_design_" + std::to_string(::getpid()) +
@@ -61,7 +62,7 @@ std::string ErrorReading(const std::string& path) {
 }
 
 TEST(GainTableValues, WritesEveryCoefficientAsALiteralOfExactlyTheDesignsFloat) {
-  const GainTableSource source = ReadGainTableSource(kFixture);
+  const GainTableSource source = ReadGainTableSource(kGainTableFixture);
   const TemplateValues values = GainTableValues(source, TemplateMachine(), "gmaw-codegen test");
   const ControllerConfig& c = source.controller;
   const std::pair<const char*, float> fields[] = {
@@ -95,7 +96,7 @@ TEST(GainTableValues, WritesEveryCoefficientAsALiteralOfExactlyTheDesignsFloat) 
 }
 
 TEST(GainTableValues, GivesTheE_WLimitsAsDutyAtTheFullDutyVoltage) {
-  GainTableSource source = ReadGainTableSource(kFixture);
+  GainTableSource source = ReadGainTableSource(kGainTableFixture);
   source.controller.e_w_min_V = 10.0f;
   source.controller.e_w_max_V = 90.0f;
   const TemplateValues values = GainTableValues(source, TemplateMachine(), "t");
@@ -105,8 +106,8 @@ TEST(GainTableValues, GivesTheE_WLimitsAsDutyAtTheFullDutyVoltage) {
 }
 
 TEST(GainTableSource, CarriesTheHashesOfTheDesignTheModelAndTheSpec) {
-  const GainTableSource source = ReadGainTableSource(kFixture);
-  EXPECT_EQ(source.design_sha256, Sha256OfFile(kFixture));
+  const GainTableSource source = ReadGainTableSource(kGainTableFixture);
+  EXPECT_EQ(source.design_sha256, Sha256OfFile(kGainTableFixture));
   EXPECT_EQ(source.model_sha256, Sha256OfFile(kData + "model-paper.json"));
   EXPECT_EQ(source.spec_sha256, Sha256OfFile(kData + "spec-paper.json"));
   EXPECT_TRUE(source.meets_spec);
@@ -129,29 +130,29 @@ TEST(GainTableSource, RefusesADocumentOfAnotherSchema) {
 }
 
 TEST(GainTableRefusal, AcceptsLimitsWithinTheConvertersHalfDuty) {
-  EXPECT_EQ(GainTableRefusal(ReadGainTableSource(kFixture), TemplateMachine()), "");
+  EXPECT_EQ(GainTableRefusal(ReadGainTableSource(kGainTableFixture), TemplateMachine()), "");
 }
 
 TEST(GainTableRefusal, RefusesLimitsThatNeedMoreThanHalfDuty) {
-  GainTableSource source = ReadGainTableSource(kFixture);
+  GainTableSource source = ReadGainTableSource(kGainTableFixture);
   source.controller.e_w_max_V = 120.0f;
   EXPECT_THAT(GainTableRefusal(source, TemplateMachine()), HasSubstr("0.6"));
 }
 
 TEST(GainTableRefusal, RefusesLimitsOutsideTheMachinesOwnDutyLimits) {
-  GainTableSource source = ReadGainTableSource(kFixture);
+  GainTableSource source = ReadGainTableSource(kGainTableFixture);
   MachineDescription machine = TemplateMachine();
   machine.duty_min = 0.1;  // the converter cannot go below 20 V
   EXPECT_THAT(GainTableRefusal(source, machine), HasSubstr("[0.1, 0.5]"));
 }
 
 TEST(GainTableRefusal, RefusesADesignForAnotherControlRateThanTheMachines) {
-  const GainTableSource source = ReadGainTableSource(kFixture);
+  const GainTableSource source = ReadGainTableSource(kGainTableFixture);
   EXPECT_THAT(GainTableRefusal(source, TemplateMachine(50e3)), HasSubstr("not the machine's"));
 }
 
 TEST(GainTableRefusal, RefusesARateThatIsNotAWholePwmPeriodOfTheTimer) {
-  GainTableSource source = ReadGainTableSource(kFixture);
+  GainTableSource source = ReadGainTableSource(kGainTableFixture);
   source.controller.control_rate_Hz = 99'999;
   EXPECT_THAT(GainTableRefusal(source, TemplateMachine(99'999)), HasSubstr("99999 Hz"));
   source.controller.control_rate_Hz = 1'000;  // ARR 84000: beyond 16 bits

@@ -18,11 +18,12 @@
 #include "gmaw/core/file_io.h"
 #include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
+#include "testing/data_dir.h"
 
 namespace gmaw {
 namespace {
 
-const std::string kData = std::string(GMAW_SOURCE_DIR) + "/data/";
+using testing::kData;
 const std::string kGolden = std::string(GMAW_SOURCE_DIR) + "/tests/golden/";
 const std::string kFixtureDesign = kGolden + "design-fixture-paper-5pct.json";
 const std::string kSecondFixtureDesign = kGolden + "design-fixture-paper-10pct.json";

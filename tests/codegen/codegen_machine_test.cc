@@ -22,7 +22,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kFixture =
+const std::string kMachineFixture =
     std::string(GMAW_SOURCE_DIR) + "/tests/golden/design-fixture-paper-5pct.json";
 const std::string kPaperMachine = std::string(GMAW_SOURCE_DIR) + "/data/machine-paper.json";
 
@@ -48,7 +48,7 @@ class CodegenMachineTest : public testing::ScratchDirTest {
 
   // The fixture design, recorded as made for the machine at `machine_path`.
   std::string DesignFor(const std::string& machine_path) {
-    nlohmann::ordered_json design = nlohmann::ordered_json::parse(ReadFile(kFixture));
+    nlohmann::ordered_json design = nlohmann::ordered_json::parse(ReadFile(kMachineFixture));
     design["machine"]["path"] = machine_path;
     design["machine"]["sha256"] = Sha256OfFile(machine_path);
     design["machine"]["values"] = nlohmann::ordered_json::parse(
@@ -86,7 +86,7 @@ TEST_F(CodegenMachineTest, StepsTheControllerEverySoManyPwmPeriods) {
 }
 
 TEST_F(CodegenMachineTest, WithNoMachineWritesTheTemplatesBoard) {
-  ASSERT_EQ(Generate(kFixture).status, CodegenStatus::kWritten);
+  ASSERT_EQ(Generate(kMachineFixture).status, CodegenStatus::kWritten);
   EXPECT_THAT(Header(), HasSubstr("machine sha256 none (the template's board)"));
   EXPECT_THAT(Header(), HasSubstr("kOvercurrentTrip_A = 0x1.13p+9f"));  // 550 A
 }
@@ -101,7 +101,7 @@ TEST_F(CodegenMachineTest, AMachineNamedBesideTheDesignsOwnMustBeTheSame) {
 
 TEST_F(CodegenMachineTest, RefusesADesignWhoseLimitsTheNamedMachinesConverterCannotGive) {
   const std::string machine = MachineWith("/converter/full_duty_e_w_V", 150);  // 75 V at half duty
-  const CodegenSummary summary = Generate(kFixture, machine);
+  const CodegenSummary summary = Generate(kMachineFixture, machine);
   EXPECT_EQ(summary.status, CodegenStatus::kRefused);
   EXPECT_THAT(summary.message, HasSubstr("outside the converter's"));
   EXPECT_FALSE(std::filesystem::exists(Path("fw/generated/gain_table.hpp")));
@@ -109,7 +109,7 @@ TEST_F(CodegenMachineTest, RefusesADesignWhoseLimitsTheNamedMachinesConverterCan
 
 TEST_F(CodegenMachineTest, RefusesADesignForAnotherRateThanTheNamedMachines) {
   const std::string machine = MachineWith("/control_rate_Hz", 50000);
-  const CodegenSummary summary = Generate(kFixture, machine);
+  const CodegenSummary summary = Generate(kMachineFixture, machine);
   EXPECT_EQ(summary.status, CodegenStatus::kRefused);
   EXPECT_THAT(summary.message, HasSubstr("not the machine's 50000 Hz"));
 }

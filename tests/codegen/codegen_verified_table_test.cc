@@ -28,7 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-const std::string kFixture =
+const std::string kVerifiedFixture =
     std::string(GMAW_SOURCE_DIR) + "/tests/golden/design-fixture-paper-5pct.json";
 
 class VerifiedTableTest : public testing::ScratchDirTest {
@@ -46,7 +46,7 @@ class VerifiedTableTest : public testing::ScratchDirTest {
 
   // The fixture with one change.
   std::string DesignWith(const std::function<void(nlohmann::ordered_json&)>& change) {
-    nlohmann::ordered_json design = nlohmann::ordered_json::parse(ReadFile(kFixture));
+    nlohmann::ordered_json design = nlohmann::ordered_json::parse(ReadFile(kVerifiedFixture));
     change(design);
     const std::string path = Path("design.json");
     WriteFileAtomically(path, DumpJson(design));

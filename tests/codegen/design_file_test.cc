@@ -16,11 +16,12 @@
 #include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
 #include "testing/scratch_dir.h"
+#include "testing/data_dir.h"
 
 namespace gmaw {
 namespace {
 
-const std::string kData = std::string(GMAW_SOURCE_DIR) + "/data/";
+using testing::kData;
 
 ControllerDesignOptions Quick() {
   ControllerDesignOptions options;

@@ -11,7 +11,7 @@
 namespace gmaw::controller {
 namespace {
 
-constexpr double kSampleTime_s = 1e-5;      // 100 kHz
+constexpr double kDetectorSampleTime_s = 1e-5;      // 100 kHz
 constexpr double kFilterTime_s = 20e-6;     // tau
 constexpr double kShortCircuitGradient_A_per_s = 30000;
 constexpr double kArcVoltage_V = 28.0;      // E_ac + R_arc i at about 190 A
@@ -20,7 +20,7 @@ constexpr double kShortCircuitVoltage_V = 2.0;
 PhaseDetector MakeDetector() {
   PhaseDetectorConfig config;
   config.u_arc_threshold_V = 14.4f;
-  SetGradientFilter(config, kFilterTime_s, kSampleTime_s);
+  SetGradientFilter(config, kFilterTime_s, kDetectorSampleTime_s);
   config.short_circuit_gradient_A_per_s =
       static_cast<float>(kShortCircuitGradient_A_per_s);
   config.arc_gradient_A_per_s = 0.0f;
@@ -36,7 +36,7 @@ int Feed(PhaseDetector& detector, double* current_A, double slope_A_per_s,
          double u_V, int samples) {
   int changed_at = -1;
   for (int k = 0; k < samples; ++k) {
-    *current_A += slope_A_per_s * kSampleTime_s;
+    *current_A += slope_A_per_s * kDetectorSampleTime_s;
     if (detector.Step(static_cast<float>(*current_A), static_cast<float>(u_V)) &&
         changed_at < 0) {
       changed_at = k;
@@ -66,7 +66,7 @@ TEST(PhaseDetector, DetectsAShortCircuitOnsetWithinTheFilterDelay) {
   // -20 to +100 A/ms as 1 - exp(-t/tau); it passes G_sc after
   // tau ln(120/70), 0.54 tau, so within the first two samples.
   const double crossing_s = kFilterTime_s * std::log(120.0 / 70.0);
-  const int expected = static_cast<int>(std::ceil(crossing_s / kSampleTime_s));
+  const int expected = static_cast<int>(std::ceil(crossing_s / kDetectorSampleTime_s));
   const int detected = Feed(detector, &current, 100000, kShortCircuitVoltage_V, 50);
   EXPECT_GE(detected, 0);
   EXPECT_LE(detected, expected);
@@ -152,7 +152,7 @@ TEST(PhaseDetectorGuards, SeesReIgnitionFromTheVoltageWhenTheCurrentKeepsRising)
 TEST(PhaseDetectorGuards, WithoutTheVoltageRuleARisingCurrentHidesTheReIgnition) {
   PhaseDetectorConfig config;
   config.u_arc_threshold_V = 14.4f;
-  SetGradientFilter(config, kFilterTime_s, kSampleTime_s);
+  SetGradientFilter(config, kFilterTime_s, kDetectorSampleTime_s);
   config.short_circuit_gradient_A_per_s = static_cast<float>(kShortCircuitGradient_A_per_s);
   config.reignition_voltage_samples = 0;
   PhaseDetector detector;
@@ -179,7 +179,7 @@ TEST(PhaseDetectorGuards, AShortCircuitLongerThanItsLimitTripsAndTheTripIsLatche
   detector.Init([] {
     PhaseDetectorConfig config;
     config.u_arc_threshold_V = 14.4f;
-    SetGradientFilter(config, kFilterTime_s, kSampleTime_s);
+    SetGradientFilter(config, kFilterTime_s, kDetectorSampleTime_s);
     config.short_circuit_gradient_A_per_s = static_cast<float>(kShortCircuitGradient_A_per_s);
     config.max_short_circuit_samples = 50;
     return config;
@@ -210,7 +210,7 @@ TEST(PhaseDetectorGuards, ACurrentAboveTheTripLevelTripsAtThatSample) {
 TEST(PhaseDetectorGuards, ZeroTurnsEachGuardOff) {
   PhaseDetectorConfig config;
   config.u_arc_threshold_V = 14.4f;
-  SetGradientFilter(config, kFilterTime_s, kSampleTime_s);
+  SetGradientFilter(config, kFilterTime_s, kDetectorSampleTime_s);
   config.short_circuit_gradient_A_per_s = static_cast<float>(kShortCircuitGradient_A_per_s);
   config.max_short_circuit_samples = 0;
   config.trip_current_A = 0;

@@ -14,7 +14,7 @@
 namespace gmaw::controller {
 namespace {
 
-constexpr double kSampleTime_s = 1e-5;
+constexpr double kSwitchingSampleTime_s = 1e-5;
 constexpr double kShortCircuitRamp_A_per_s = 60000;
 constexpr double kArcRamp_A_per_s = -20000;
 constexpr float kFloor_A = 130.0f;
@@ -27,15 +27,15 @@ constexpr double kVoltageTolerance_V = 2e-3;
 
 ControllerConfig PaperTable() {
   ControllerConfig c;
-  c.sample_time_s = static_cast<float>(kSampleTime_s);
-  c.short_circuit.pid = MakePidCoefficients(4.25, 6.296e-3, 1.176e-3, 10, kSampleTime_s);
-  c.arc.pid = MakePidCoefficients(1.55, 1.107e-3, 1.613e-3, 10, kSampleTime_s);
+  c.sample_time_s = static_cast<float>(kSwitchingSampleTime_s);
+  c.short_circuit.pid = MakePidCoefficients(4.25, 6.296e-3, 1.176e-3, 10, kSwitchingSampleTime_s);
+  c.arc.pid = MakePidCoefficients(1.55, 1.107e-3, 1.613e-3, 10, kSwitchingSampleTime_s);
   c.short_circuit.ramp_A_per_sample =
-      static_cast<float>(kShortCircuitRamp_A_per_s * kSampleTime_s);
-  c.arc.ramp_A_per_sample = static_cast<float>(kArcRamp_A_per_s * kSampleTime_s);
+      static_cast<float>(kShortCircuitRamp_A_per_s * kSwitchingSampleTime_s);
+  c.arc.ramp_A_per_sample = static_cast<float>(kArcRamp_A_per_s * kSwitchingSampleTime_s);
   c.arc_floor_current_A = kFloor_A;
   c.detector.u_arc_threshold_V = 14.4f;
-  SetGradientFilter(c.detector, 20e-6, kSampleTime_s);
+  SetGradientFilter(c.detector, 20e-6, kSwitchingSampleTime_s);
   c.detector.short_circuit_gradient_A_per_s = 30000.0f;
   c.detector.arc_gradient_A_per_s = 0.0f;
   return c;
@@ -43,21 +43,21 @@ ControllerConfig PaperTable() {
 
 TEST(RampReference, IsTheStartCurrentPlusAlphaTimesTheTimeSinceRestart) {
   RampReference reference;
-  const float increment = static_cast<float>(kShortCircuitRamp_A_per_s * kSampleTime_s);
+  const float increment = static_cast<float>(kShortCircuitRamp_A_per_s * kSwitchingSampleTime_s);
   reference.Restart(137.0f, increment, kNoFloor_A);
   for (int k = 0; k < 400; ++k) {  // a 4 ms short circuit
-    const double expected = 137.0 + kShortCircuitRamp_A_per_s * k * kSampleTime_s;
+    const double expected = 137.0 + kShortCircuitRamp_A_per_s * k * kSwitchingSampleTime_s;
     ASSERT_NEAR(reference.Step(), expected, kCurrentTolerance_A) << "sample " << k;
   }
 }
 
 TEST(RampReference, ArcReferenceIsHeldAtTheFloorOnceItGetsThere) {
   RampReference reference;
-  reference.Restart(275.0f, static_cast<float>(kArcRamp_A_per_s * kSampleTime_s), kFloor_A);
+  reference.Restart(275.0f, static_cast<float>(kArcRamp_A_per_s * kSwitchingSampleTime_s), kFloor_A);
   // 275 A falling at 20 A/ms reaches 130 A after 7.25 ms; a 12.6 ms arc
   // (the paper's table 7) spends the rest of it at the floor.
   for (int k = 0; k < 1260; ++k) {
-    const double ramp = 275.0 + kArcRamp_A_per_s * k * kSampleTime_s;
+    const double ramp = 275.0 + kArcRamp_A_per_s * k * kSwitchingSampleTime_s;
     ASSERT_NEAR(reference.Step(), std::max<double>(ramp, kFloor_A), kCurrentTolerance_A)
         << "sample " << k;
   }
@@ -109,7 +109,7 @@ TEST(SwitchedCurrentController, EWIsContinuousAtAPhaseChange) {
   double current = 200;
   float e_w = 0;
   for (int k = 0; k < 100; ++k) {
-    current += kArcRamp_A_per_s * kSampleTime_s;
+    current += kArcRamp_A_per_s * kSwitchingSampleTime_s;
     e_w = controller.Step(static_cast<float>(current), 28.0f);
   }
   ASSERT_EQ(controller.phase(), ControlPhase::kArc);
@@ -117,7 +117,7 @@ TEST(SwitchedCurrentController, EWIsContinuousAtAPhaseChange) {
   float before = e_w;
   for (; k < 10 && controller.phase() == ControlPhase::kArc; ++k) {
     before = e_w;
-    current += 62000 * kSampleTime_s;
+    current += 62000 * kSwitchingSampleTime_s;
     e_w = controller.Step(static_cast<float>(current), 2.0f);
   }
   ASSERT_EQ(controller.phase(), ControlPhase::kShortCircuit);
@@ -130,8 +130,8 @@ TEST(SwitchedCurrentController, EWIsContinuousAtAPhaseChange) {
   // Kp de + b_i e + b_d de, with de = e - 0.
   const double at_switch = e_w;
   const double restart_current = current;
-  current += 62000 * kSampleTime_s;
-  const double e_next = restart_current + kShortCircuitRamp_A_per_s * kSampleTime_s - current;
+  current += 62000 * kSwitchingSampleTime_s;
+  const double e_next = restart_current + kShortCircuitRamp_A_per_s * kSwitchingSampleTime_s - current;
   const PidCoefficients& c = table.short_circuit.pid;
   const double expected = at_switch + (c.Kp + c.b_i + c.b_d) * e_next;
   ASSERT_GT(expected, table.e_w_min_V);
@@ -145,21 +145,21 @@ TEST(SwitchedCurrentController, ReferenceRestartsAtEachDetectedPhase) {
   controller.Reset(ControlPhase::kShortCircuit, 150.0f, 15.0f);
   double current = 150;
   for (int k = 0; k < 200; ++k) {
-    current += kShortCircuitRamp_A_per_s * kSampleTime_s;
+    current += kShortCircuitRamp_A_per_s * kSwitchingSampleTime_s;
     controller.Step(static_cast<float>(current), 3.0f);
   }
   // Re-ignition: the reference restarts from the current measured at the
   // detecting sample, then falls at 20 A/ms.
   float restart = 0;
   for (int k = 0; k < 5 && controller.phase() == ControlPhase::kShortCircuit; ++k) {
-    current -= 120000 * kSampleTime_s;
+    current -= 120000 * kSwitchingSampleTime_s;
     controller.Step(static_cast<float>(current), 36.0f);
     restart = static_cast<float>(current);
   }
   ASSERT_EQ(controller.phase(), ControlPhase::kArc);
   EXPECT_EQ(controller.reference_A(), restart);
   controller.Step(restart, 36.0f);
-  EXPECT_NEAR(controller.reference_A(), restart + kArcRamp_A_per_s * kSampleTime_s,
+  EXPECT_NEAR(controller.reference_A(), restart + kArcRamp_A_per_s * kSwitchingSampleTime_s,
               kCurrentTolerance_A);
   EXPECT_EQ(controller.phase_changes(), 1u);
 }

@@ -17,11 +17,12 @@
 #include "gmaw/controller/switched_current_controller.h"
 #include "gmaw/design/controller_config.h"
 #include "gmaw/sim/process_simulator.h"
+#include "testing/data_dir.h"
 
 namespace gmaw {
 namespace {
 
-const std::string kData = std::string(GMAW_SOURCE_DIR) + "/data/";
+using testing::kData;
 
 // A controller that tracks both ramps on the paper's model at 100 kHz: PIs
 // tuned by hand for this test (short circuit Kp 5 V/A, Ti 5 ms; arc Kp

@@ -3,6 +3,7 @@
 
 #include "gmaw/design/control_spec.h"
 
+#include <cmath>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -16,15 +17,15 @@ namespace {
 
 using ::testing::HasSubstr;
 
-ControlSpec Parse(const std::string& text) {
+ControlSpec ParseSpec(const std::string& text) {
   const JsonDocument document = JsonDocument::Parse(text, "spec.json");
   return ReadControlSpec(document.root());
 }
 
 // The message of the InputError that reading `text` throws.
-std::string ErrorOf(const std::string& text) {
+std::string SpecErrorOf(const std::string& text) {
   try {
-    Parse(text);
+    ParseSpec(text);
   } catch (const InputError& error) {
     return error.what();
   }
@@ -50,8 +51,44 @@ TEST(ControlSpec, ReadsThePapersSpecificationAsShipped) {
   EXPECT_EQ(spec.switching.u_arc_threshold_V, 14.4);
 }
 
+TEST(ControlSpec, ReadsTheOptionalStepBoundsAndWritesThemBackOnlyWhenAsked) {
+  const ControlSpec unbounded = ParseSpec(kMinimal);
+  EXPECT_TRUE(std::isnan(unbounded.short_circuit.overshoot_max));
+  EXPECT_TRUE(std::isnan(unbounded.arc.rise_time_max_s));
+  EXPECT_FALSE(ControlSpecToJson(unbounded)["short_circuit"].contains("overshoot_max"));
+  const ControlSpec bounded = ParseSpec(R"({ "schema": "gmaw-spec/1",
+    "short_circuit": { "settling_time_s": 125e-6, "ramp_A_per_s": 60000,
+                       "overshoot_max": 0.1, "rise_time_max_s": 40e-6 },
+    "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": -20000, "overshoot_max": 0 } })");
+  EXPECT_EQ(bounded.short_circuit.overshoot_max, 0.1);
+  EXPECT_EQ(bounded.short_circuit.rise_time_max_s, 40e-6);
+  EXPECT_EQ(bounded.arc.overshoot_max, 0);
+  EXPECT_TRUE(std::isnan(bounded.arc.rise_time_max_s));
+  const nlohmann::ordered_json json = ControlSpecToJson(bounded);
+  EXPECT_EQ(json["short_circuit"]["overshoot_max"], 0.1);
+  EXPECT_EQ(json["short_circuit"]["rise_time_max_s"], 40e-6);
+  EXPECT_FALSE(json["arc"].contains("rise_time_max_s"));
+  const ControlSpec again = ParseSpec(json.dump());
+  EXPECT_EQ(again.short_circuit.overshoot_max, 0.1);
+  EXPECT_EQ(again.arc.overshoot_max, 0);
+}
+
+TEST(ControlSpec, RefusesStepBoundsOutsideTheirRangesNamingThePath) {
+  const auto with = [](const std::string& key_value) {
+    return R"({ "schema": "gmaw-spec/1",
+      "short_circuit": { "settling_time_s": 125e-6, "ramp_A_per_s": 60000, )" +
+           key_value + R"( },
+      "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": -20000 } })";
+  };
+  EXPECT_THAT(SpecErrorOf(with(R"("overshoot_max": -0.1)")), HasSubstr("$.short_circuit.overshoot_max"));
+  EXPECT_THAT(SpecErrorOf(with(R"("overshoot_max": 11)")), HasSubstr("$.short_circuit.overshoot_max"));
+  EXPECT_THAT(SpecErrorOf(with(R"("rise_time_max_s": 0)")), HasSubstr("$.short_circuit.rise_time_max_s"));
+  EXPECT_THAT(SpecErrorOf(with(R"("rise_time_max_s": 1)")), HasSubstr("$.short_circuit.rise_time_max_s"));
+  EXPECT_THAT(SpecErrorOf(with(R"("overshoot_maximum": 0.1)")), HasSubstr("overshoot_max"));
+}
+
 TEST(ControlSpec, OmittedKeysTakeTheDocumentedDefaults) {
-  const ControlSpec spec = Parse(kMinimal);
+  const ControlSpec spec = ParseSpec(kMinimal);
   EXPECT_EQ(spec.control_rate_Hz, 100000);
   EXPECT_EQ(spec.computation_delay_samples, 1);
   EXPECT_EQ(spec.e_w_min_V, 0);
@@ -69,7 +106,7 @@ TEST(ControlSpec, OmittedKeysTakeTheDocumentedDefaults) {
 TEST(ControlSpec, WritesBackWhatItRead) {
   const ControlSpec spec = ReadControlSpec(std::string(GMAW_SOURCE_DIR) + "/data/spec-paper.json");
   const std::string text = DumpJson(ControlSpecToJson(spec));
-  const ControlSpec again = Parse(text);
+  const ControlSpec again = ParseSpec(text);
   EXPECT_EQ(DumpJson(ControlSpecToJson(again)), text);
   EXPECT_EQ(again.floor_current_A, spec.floor_current_A);
   EXPECT_EQ(again.switching.short_circuit_gradient_A_per_s,
@@ -77,25 +114,25 @@ TEST(ControlSpec, WritesBackWhatItRead) {
 }
 
 TEST(ControlSpec, RefusesAnotherSchemaNamingIt) {
-  EXPECT_THAT(ErrorOf(R"({ "schema": "gmaw-gains/1" })"),
+  EXPECT_THAT(SpecErrorOf(R"({ "schema": "gmaw-gains/1" })"),
               HasSubstr("unknown schema \"gmaw-gains/1\""));
 }
 
 TEST(ControlSpec, AMissingSettlingTimeNamesItsPath) {
-  EXPECT_THAT(ErrorOf(R"({ "schema": "gmaw-spec/1",
+  EXPECT_THAT(SpecErrorOf(R"({ "schema": "gmaw-spec/1",
     "short_circuit": { "ramp_A_per_s": 60000 },
     "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": -20000 } })"),
               HasSubstr("spec.json: $.short_circuit.settling_time_s: missing"));
 }
 
 TEST(ControlSpec, AKeyInAnotherUnitIsAUnitViolation) {
-  EXPECT_THAT(ErrorOf(R"({ "schema": "gmaw-spec/1",
+  EXPECT_THAT(SpecErrorOf(R"({ "schema": "gmaw-spec/1",
     "short_circuit": { "settling_time_s": 125e-6, "ramp_A_per_ms": 60 },
     "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": -20000 } })"),
               HasSubstr("$.short_circuit.ramp_A_per_ms: gmaw-spec/1 takes SI units: "
                         "expected \"ramp_A_per_s\""));
   // Also for an optional key, which would otherwise fall back silently.
-  EXPECT_THAT(ErrorOf(R"({ "schema": "gmaw-spec/1",
+  EXPECT_THAT(SpecErrorOf(R"({ "schema": "gmaw-spec/1",
     "short_circuit": { "settling_time_s": 125e-6, "ramp_A_per_s": 60000 },
     "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": -20000, "floor_current_kA": 0.13 } })"),
               HasSubstr("$.arc.floor_current_kA: gmaw-spec/1 takes SI units"));
@@ -108,32 +145,32 @@ TEST(ControlSpec, ValuesOutOfRangeNameTheirPaths) {
            R"( "short_circuit": { "settling_time_s": 125e-6, "ramp_A_per_s": 60000 )" + sc +
            R"( }, "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": -20000 )" + arc + " } }";
   };
-  EXPECT_THAT(ErrorOf(with(R"("control_rate_Hz": -5,)", "", "")),
+  EXPECT_THAT(SpecErrorOf(with(R"("control_rate_Hz": -5,)", "", "")),
               HasSubstr("$.control_rate_Hz: expected a positive number"));
-  EXPECT_THAT(ErrorOf(with(R"("control_rate_Hz": 33333.3,)", "", "")),
+  EXPECT_THAT(SpecErrorOf(with(R"("control_rate_Hz": 33333.3,)", "", "")),
               HasSubstr("$.control_rate_Hz: expected a whole number of hertz"));
-  EXPECT_THAT(ErrorOf(with(R"("computation_delay_samples": 0.5,)", "", "")),
+  EXPECT_THAT(SpecErrorOf(with(R"("computation_delay_samples": 0.5,)", "", "")),
               HasSubstr("$.computation_delay_samples: expected an integer"));
-  EXPECT_THAT(ErrorOf(with(R"("e_w_limits_V": [100, 0],)", "", "")),
+  EXPECT_THAT(SpecErrorOf(with(R"("e_w_limits_V": [100, 0],)", "", "")),
               HasSubstr("$.e_w_limits_V: expected min < max"));
-  EXPECT_THAT(ErrorOf(with(R"("e_w_limits_V": [0],)", "", "")),
+  EXPECT_THAT(SpecErrorOf(with(R"("e_w_limits_V": [0],)", "", "")),
               HasSubstr("$.e_w_limits_V: expected [min, max]"));
-  EXPECT_THAT(ErrorOf(with("", R"(, "settling_band": 5)", "")),
+  EXPECT_THAT(SpecErrorOf(with("", R"(, "settling_band": 5)", "")),
               HasSubstr("$.short_circuit.settling_band: expected a number in (0, 1)"));
-  EXPECT_THAT(ErrorOf(with("", "", R"(, "floor_current_A": -1)")),
+  EXPECT_THAT(SpecErrorOf(with("", "", R"(, "floor_current_A": -1)")),
               HasSubstr("$.arc.floor_current_A: expected a number >= 0"));
-  EXPECT_THAT(ErrorOf(with(R"("switching": { "u_arc_threshold_V": "14.4" },)", "", "")),
+  EXPECT_THAT(SpecErrorOf(with(R"("switching": { "u_arc_threshold_V": "14.4" },)", "", "")),
               HasSubstr("$.switching.u_arc_threshold_V: expected a number, found string"));
-  EXPECT_THAT(ErrorOf(with(R"("switching": { "arc_gradient_A_per_s": 100 },)", "", "")),
+  EXPECT_THAT(SpecErrorOf(with(R"("switching": { "arc_gradient_A_per_s": 100 },)", "", "")),
               HasSubstr("$.switching.arc_gradient_A_per_s: expected a number <= 0"));
 }
 
 TEST(ControlSpec, RampsMustRiseInTheShortCircuitAndNotInTheArc) {
-  EXPECT_THAT(ErrorOf(R"({ "schema": "gmaw-spec/1",
+  EXPECT_THAT(SpecErrorOf(R"({ "schema": "gmaw-spec/1",
     "short_circuit": { "settling_time_s": 125e-6, "ramp_A_per_s": -60000 },
     "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": -20000 } })"),
               HasSubstr("$.short_circuit.ramp_A_per_s: the short circuit's current must rise"));
-  EXPECT_THAT(ErrorOf(R"({ "schema": "gmaw-spec/1",
+  EXPECT_THAT(SpecErrorOf(R"({ "schema": "gmaw-spec/1",
     "short_circuit": { "settling_time_s": 125e-6, "ramp_A_per_s": 60000 },
     "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": 20000 } })"),
               HasSubstr("$.arc.ramp_A_per_s: the arc's current must not rise"));

@@ -14,13 +14,14 @@
 
 #include "gmaw/core/errors.h"
 #include "gmaw/core/json_file.h"
+#include "testing/data_dir.h"
 
 namespace gmaw {
 namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kData = std::string(GMAW_SOURCE_DIR) + "/data/";
+using testing::kData;
 
 ControllerConfig PaperConfig() {
   return MakeControllerConfig(ReadGainsFile(kData + "gains-paper-5pct.json"),
@@ -38,7 +39,7 @@ ControllerConfig FromText(const std::string& text) {
   return ControllerConfigFromJson(document.root());
 }
 
-std::string ErrorOf(const nlohmann::ordered_json& json) {
+std::string ConfigErrorOf(const nlohmann::ordered_json& json) {
   try {
     FromText(DumpJson(json));
   } catch (const InputError& error) {
@@ -94,39 +95,39 @@ TEST(ControllerConfig, NamesItsDiscretisation) {
   EXPECT_EQ(json["discretisation"], "backward difference");
   nlohmann::ordered_json tustin = json;
   tustin["discretisation"] = "tustin";
-  EXPECT_THAT(ErrorOf(tustin), HasSubstr("$.discretisation: unknown discretisation \"tustin\""));
+  EXPECT_THAT(ConfigErrorOf(tustin), HasSubstr("$.discretisation: unknown discretisation \"tustin\""));
 }
 
 TEST(ControllerConfig, RefusesANumberThatIsNotExactlyAFloat) {
   // 0.1 has no exact float: rounding it would give a table nobody verified.
   nlohmann::ordered_json json = ControllerConfigToJson(PaperConfig());
   json["arc"]["b_i"] = 0.1;
-  EXPECT_THAT(ErrorOf(json), HasSubstr("design.json: $.arc.b_i: expected a single-precision"));
+  EXPECT_THAT(ConfigErrorOf(json), HasSubstr("design.json: $.arc.b_i: expected a single-precision"));
 }
 
 TEST(ControllerConfig, RefusesAMissingKeyOrAnUnusableTable) {
   nlohmann::ordered_json json = ControllerConfigToJson(PaperConfig());
   json["detector"].erase("gradient_a");
-  EXPECT_THAT(ErrorOf(json), HasSubstr("$.detector.gradient_a: missing"));
+  EXPECT_THAT(ConfigErrorOf(json), HasSubstr("$.detector.gradient_a: missing"));
   json = ControllerConfigToJson(PaperConfig());
   json["e_w_limits_V"] = {100.0, 0.0};
-  EXPECT_THAT(ErrorOf(json), HasSubstr("not a usable controller table"));
+  EXPECT_THAT(ConfigErrorOf(json), HasSubstr("not a usable controller table"));
   json = ControllerConfigToJson(PaperConfig());
   json["short_circuit"]["a_d"] = 1.0;  // derivative filter on the unit circle
-  EXPECT_THAT(ErrorOf(json), HasSubstr("not a usable controller table"));
+  EXPECT_THAT(ConfigErrorOf(json), HasSubstr("not a usable controller table"));
 }
 
 TEST(ControllerConfig, RefusesACountOrRateBeyondTheFirmwares32BitsInsteadOfWrappingIt) {
   nlohmann::ordered_json json = ControllerConfigToJson(PaperConfig());
   json["computation_delay_samples"] = 4294967296ull;  // 2^32, which a uint32 holds as 0
-  EXPECT_THAT(ErrorOf(json), HasSubstr("design.json: $.computation_delay_samples: expected an "
+  EXPECT_THAT(ConfigErrorOf(json), HasSubstr("design.json: $.computation_delay_samples: expected an "
                                        "integer in [0, 4294967295], found 4294967296"));
   json = ControllerConfigToJson(PaperConfig());
   json["computation_delay_samples"] = 2.5;
-  EXPECT_THAT(ErrorOf(json), HasSubstr("$.computation_delay_samples: expected an integer"));
+  EXPECT_THAT(ConfigErrorOf(json), HasSubstr("$.computation_delay_samples: expected an integer"));
   json = ControllerConfigToJson(PaperConfig());
   json["control_rate_Hz"] = 4294967296ull + 100000;
-  EXPECT_THAT(ErrorOf(json), HasSubstr("$.control_rate_Hz: expected an integer in [1, "
+  EXPECT_THAT(ConfigErrorOf(json), HasSubstr("$.control_rate_Hz: expected an integer in [1, "
                                        "4294967295]"));
 }
 

@@ -3,16 +3,20 @@
 
 #include "gmaw/design/controller_design.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "gmaw/design/controller_config.h"
 #include "gmaw/design/robustness.h"
 #include "gmaw/core/json_file.h"
+#include "testing/paper_inputs.h"
 
 namespace gmaw {
 namespace {
+
+using ::testing::HasSubstr;
 
 // The figures the design is held to: the switched closed loop's dI/dt
 // within 2 % of its target (the paper reached about 5 % on its machine),
@@ -22,8 +26,8 @@ constexpr double kMonteCarloDidtTolerance = 0.05;
 // The controller's ramp is alpha T rounded to float.
 constexpr double kFloatRounding = 1e-6;
 
-ControlSpec PaperSpec() { return ReadControlSpec(GMAW_SOURCE_DIR "/data/spec-paper.json"); }
-CircuitModel PaperModel() { return ReadCircuitModel(GMAW_SOURCE_DIR "/data/model-paper.json"); }
+using testing::PaperSpec;
+using testing::PaperModel;
 
 class PaperDesign : public ::testing::Test {
  protected:
@@ -148,6 +152,40 @@ TEST(ControllerDesign, SaysTheFastestSettlingAndARateThatMeetsWhenNoGainDoes) {
   spec.control_rate_Hz = d.control_rate_that_meets_Hz;
   EXPECT_TRUE(DesignPhase(PaperModel(), Phase::kShortCircuit, spec, options).meets_spec)
       << "at the rate it names";
+}
+
+TEST(ControllerDesign, JudgesTheStepsOvershootAndRiseWhenTheSpecBoundsThem) {
+  // The same search with bounds the design meets, and with bounds it
+  // cannot: the gains are the same, the verdict follows the bounds, and
+  // the message says which bound was missed.
+  const ControllerDesignOptions options;
+  const PhaseDesign free = DesignPhase(PaperModel(), Phase::kShortCircuit, PaperSpec(), options);
+  ASSERT_TRUE(free.meets_spec) << free.message;
+  ASSERT_TRUE(std::isfinite(free.step.rise_time_s));
+  ASSERT_GT(free.step.overshoot, 0.0) << "a loop with integral action overshoots a little";
+  EXPECT_TRUE(free.meets_step);
+
+  ControlSpec loose = PaperSpec();
+  loose.short_circuit.overshoot_max = 2 * free.step.overshoot;
+  loose.short_circuit.rise_time_max_s = 2 * free.step.rise_time_s;
+  const PhaseDesign met = DesignPhase(PaperModel(), Phase::kShortCircuit, loose, options);
+  EXPECT_TRUE(met.meets_spec) << met.message;
+  EXPECT_EQ(met.gains.Kp, free.gains.Kp);
+  EXPECT_THAT(met.message, HasSubstr("step overshoot"));
+
+  ControlSpec tight_overshoot = PaperSpec();
+  tight_overshoot.short_circuit.overshoot_max = free.step.overshoot / 2;
+  const PhaseDesign over = DesignPhase(PaperModel(), Phase::kShortCircuit, tight_overshoot, options);
+  EXPECT_FALSE(over.meets_spec);
+  EXPECT_FALSE(over.meets_step);
+  EXPECT_TRUE(over.discrete_loop.meets_settling) << "the settling is met; only the bound is not";
+  EXPECT_THAT(over.message, HasSubstr("misses: a slower settling time asked"));
+
+  ControlSpec tight_rise = PaperSpec();
+  tight_rise.short_circuit.rise_time_max_s = free.step.rise_time_s / 2;
+  const PhaseDesign slow = DesignPhase(PaperModel(), Phase::kShortCircuit, tight_rise, options);
+  EXPECT_FALSE(slow.meets_spec);
+  EXPECT_THAT(slow.message, HasSubstr("step rise (10-90 %)"));
 }
 
 TEST(ControllerDesign, JudgesThePapersShortCircuitGainsUnstableWithoutThrowing) {

@@ -19,13 +19,14 @@
 #include "gmaw/design/pid_gains.h"
 #include "gmaw/model/circuit_model.h"
 #include "testing/scratch_dir.h"
+#include "testing/data_dir.h"
 
 namespace gmaw {
 namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kData = GMAW_SOURCE_DIR "/data/";
+using testing::kData;
 
 nlohmann::json PaperSpecJson() { return nlohmann::json::parse(ReadFile(kData + "spec-paper.json")); }
 
@@ -98,8 +99,12 @@ TEST(SpecRanges, TheEdgesOfEveryRangeAreAccepted) {
 
 TEST(SpecKeys, AnUnknownKeyIsRefusedWithTheNearestKnownOne) {
   nlohmann::json spec = PaperSpecJson();
-  spec["short_circuit"]["overshoot_max"] = 0.1;
-  EXPECT_THAT(SpecError(spec), HasSubstr("$.short_circuit.overshoot_max: unknown key; did you "
+  spec["short_circuit"]["overshoot_limit"] = 0.1;
+  EXPECT_THAT(SpecError(spec), HasSubstr("$.short_circuit.overshoot_limit: unknown key; did you "
+                                         "mean \"overshoot_max\"?"));
+  spec = PaperSpecJson();
+  spec["arc"]["settling_bands"] = 0.1;
+  EXPECT_THAT(SpecError(spec), HasSubstr("$.arc.settling_bands: unknown key; did you "
                                          "mean \"settling_band\"?"));
   spec = PaperSpecJson();
   spec["swiching"] = nlohmann::json::object();

@@ -16,13 +16,14 @@
 #include "gmaw/model/circuit_model.h"
 #include "gmaw/model/machine.h"
 #include "testing/input_error.h"
+#include "testing/data_dir.h"
 
 namespace gmaw {
 namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kData = GMAW_SOURCE_DIR "/data/";
+using testing::kData;
 
 std::string Contradiction(const MachineDescription& machine, const CircuitModel& model,
                           const ControlSpec& spec) {

@@ -2,6 +2,7 @@
 // equations integrated independently.
 
 #include "gmaw/design/phase_onset.h"
+#include "testing/paper_inputs.h"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +17,7 @@ constexpr double kIntegrationTolerance_V = 1e-6;
 // Sums of a few products.
 constexpr double kRounding_V = 1e-12;
 
-ControlSpec PaperSpec() { return ReadControlSpec(GMAW_SOURCE_DIR "/data/spec-paper.json"); }
+using testing::PaperSpec;
 
 TEST(PhaseOnset, AtAShortCircuitCarriesTheArcsFloorVoltageOntoTheBridge) {
   const CircuitModel m;

@@ -13,6 +13,7 @@
 
 #include "gmaw/design/pid_transfer_function.h"
 #include "gmaw/design/phase_onset.h"
+#include "testing/paper_inputs.h"
 
 namespace gmaw {
 namespace {
@@ -23,7 +24,7 @@ constexpr double kZeroTolerance = 1e-9;
 // beyond the search's own resolution (xtol 1e-4 in ln Kp).
 constexpr double kGainCut = 0.9;
 // A discrete settling time is a sum of sample times: rounding.
-constexpr double kRounding = 1e-9;
+constexpr double kSearchRounding = 1e-9;
 // The search reads Ms on a grid of 50 points per decade, the verification
 // on 200: the peak between grid points differs by well under 1 %.
 constexpr double kCoarseGridMs = 1.01;
@@ -53,7 +54,7 @@ TEST(GainsFromZeros, RefusesZerosThatAreNotInTheLeftHalfPlane) {
   EXPECT_THROW(GainsFromZeros(1, 100, 0, 1), std::invalid_argument);
 }
 
-ControlSpec PaperSpec() { return ReadControlSpec(GMAW_SOURCE_DIR "/data/spec-paper.json"); }
+using testing::PaperSpec;
 
 // The search's constraints (pid_design.h), judged here from the loop's
 // analysis against the spec with the design's margins in time and band.
@@ -70,15 +71,15 @@ std::string ConstraintsMissed(const CircuitModel& model, Phase phase, const PidG
   verification.interpolate_settling = true;
   const LoopAnalysis a =
       AnalyseLoop(loop, narrowed, PhaseOnsetOf(model, spec, phase), verification);
-  const double t_d = (1 - options.settling_margin) * spec.phase(phase).settling_time_s * (1 + kRounding);
+  const double t_d = (1 - options.settling_margin) * spec.phase(phase).settling_time_s * (1 + kSearchRounding);
   std::string missed;
   if (!a.stable) missed += " unstable";
   if (a.settling_time_from_response_s > t_d) missed += " response";
   if (a.pole_settling.settling_time_s > t_d) missed += " poles";
   if (a.settling_time_after_switch_s > t_d) missed += " switch";
-  if (!(std::abs(a.ramp_rate_error) <= options.max_ramp_rate_error * (1 + kRounding))) missed += " ramp-rate";
+  if (!(std::abs(a.ramp_rate_error) <= options.max_ramp_rate_error * (1 + kSearchRounding))) missed += " ramp-rate";
   if (!(a.velocity_constant_per_s * spec.phase(phase).settling_time_s *
-            options.max_ramp_lag_settling_times >= 1 - kRounding)) {
+            options.max_ramp_lag_settling_times >= 1 - kSearchRounding)) {
     missed += " ramp-lag";
   }
   if (a.margins.peak_sensitivity > options.max_peak_sensitivity * kCoarseGridMs) missed += " Ms";

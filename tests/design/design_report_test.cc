@@ -13,11 +13,12 @@
 #include "gmaw/design/polynomial.h"
 #include "gmaw/design/time_response.h"
 #include "gmaw/design/transfer_function.h"
+#include "testing/data_dir.h"
 
 namespace gmaw {
 namespace {
 
-const std::string kData = std::string(GMAW_SOURCE_DIR) + "/data/";
+using testing::kData;
 
 class DesignReportTest : public ::testing::Test {
  protected:
@@ -176,6 +177,17 @@ TEST_F(DesignReportTest, OpensWithTheGainsAndTheirSettlingAgainstTheSpec) {
     EXPECT_NE(html.find(column), std::string::npos) << column;
   }
   EXPECT_NE(html.find("Verdict"), std::string::npos);
+  // The paper's spec bounds neither the rise nor the overshoot: the table
+  // says so beside each; a bound asked is shown beside its value.
+  EXPECT_NE(html.find("(not asked)"), std::string::npos);
+  ControllerDesign bounded = *design_;
+  bounded.spec.short_circuit.overshoot_max = 0.25;
+  bounded.spec.arc.rise_time_max_s = 300e-6;
+  HtmlReport with_bounds("t");
+  AddDesignSummary(with_bounds, bounded);
+  const std::string bounded_html = with_bounds.Render();
+  EXPECT_NE(bounded_html.find("(at most 25 %)"), std::string::npos);
+  EXPECT_NE(bounded_html.find("(at most 300"), std::string::npos);
 }
 
 TEST(DesignReport, RefusesATraceOfADesignThatWasNotRunInClosedLoop) {

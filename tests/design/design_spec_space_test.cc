@@ -20,17 +20,19 @@
 #include "gmaw/design/control_spec.h"
 #include "gmaw/design/controller_design.h"
 #include "gmaw/design/time_response.h"
+#include "testing/data_dir.h"
+#include "testing/paper_inputs.h"
 
 namespace gmaw {
 namespace {
 
-const std::string kData = GMAW_SOURCE_DIR "/data/";
+using testing::kData;
 // A design of the spec space's corners takes some seconds with the
 // shortened verification below; a hang, as a settling time of 1e6 s gave,
 // is caught by the test's ctest TIMEOUT (tests/CMakeLists.txt), not by a
 // clock in the test.
 
-CircuitModel PaperModel() { return ReadCircuitModel(kData + "model-paper.json"); }
+using testing::PaperModel;
 
 // The whole design, with a shorter closed loop and Monte Carlo.
 ControllerDesignOptions QuickDesign() {

@@ -12,7 +12,7 @@ namespace gmaw {
 namespace {
 
 // Crossovers are refined by bisection to 1e-12 of a decade.
-constexpr double kCrossoverTolerance = 1e-8;
+constexpr double kMarginCrossoverTolerance = 1e-8;
 // Ms is refined by golden section around the grid's peak.
 constexpr double kPeakTolerance = 1e-6;
 
@@ -22,17 +22,17 @@ TEST(StabilityMargins, GiveTheTextbookGainMarginOfThreePoles) {
   const double K = 2;
   const TransferFunction L{Polynomial::Constant(K), Polynomial({1, 3, 2, 0}), 0};
   const StabilityMargins m = ComputeStabilityMargins(L);
-  EXPECT_NEAR(m.phase_crossover_rad_per_s, std::sqrt(2.0), kCrossoverTolerance);
-  EXPECT_NEAR(m.gain_margin, 6 / K, kCrossoverTolerance);
-  EXPECT_NEAR(m.gain_margin_dB, 20 * std::log10(6 / K), kCrossoverTolerance);
+  EXPECT_NEAR(m.phase_crossover_rad_per_s, std::sqrt(2.0), kMarginCrossoverTolerance);
+  EXPECT_NEAR(m.gain_margin, 6 / K, kMarginCrossoverTolerance);
+  EXPECT_NEAR(m.gain_margin_dB, 20 * std::log10(6 / K), kMarginCrossoverTolerance);
 }
 
 TEST(StabilityMargins, GiveNinetyDegreesAndNoGainMarginForAnIntegrator) {
   const double wc = 3e4;
   const TransferFunction L{Polynomial::Constant(wc), Polynomial({1, 0}), 0};
   const StabilityMargins m = ComputeStabilityMargins(L, {1, 1e7, 100});
-  EXPECT_NEAR(m.gain_crossover_rad_per_s, wc, wc * kCrossoverTolerance);
-  EXPECT_NEAR(m.phase_margin_deg, 90, kCrossoverTolerance);
+  EXPECT_NEAR(m.gain_crossover_rad_per_s, wc, wc * kMarginCrossoverTolerance);
+  EXPECT_NEAR(m.phase_margin_deg, 90, kMarginCrossoverTolerance);
   EXPECT_TRUE(std::isinf(m.gain_margin));
   // |S| = w / |jw + wc| < 1 everywhere, tending to 1.
   EXPECT_DOUBLE_EQ(m.peak_sensitivity, 1.0);
@@ -44,8 +44,8 @@ TEST(StabilityMargins, FindTheDelayedIntegratorsCrossoverAtASixthOfTheSampleRate
   const double T = 1e-5, k = 0.25;
   const TransferFunction L{Polynomial::Constant(k), Polynomial({1, -1, 0}), T};
   const StabilityMargins m = ComputeStabilityMargins(L);
-  EXPECT_NEAR(m.phase_crossover_rad_per_s * T, std::numbers::pi / 3, kCrossoverTolerance);
-  EXPECT_NEAR(m.gain_margin, 1 / k, kCrossoverTolerance);
+  EXPECT_NEAR(m.phase_crossover_rad_per_s * T, std::numbers::pi / 3, kMarginCrossoverTolerance);
+  EXPECT_NEAR(m.gain_margin, 1 / k, kMarginCrossoverTolerance);
 }
 
 TEST(StabilityMargins, TakeMsAsOneOverTheNyquistCurvesLeastDistanceToMinusOne) {

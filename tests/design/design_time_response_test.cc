@@ -11,7 +11,7 @@ namespace gmaw {
 namespace {
 
 // The responses are exact discretisations: rounding only.
-constexpr double kExactTolerance = 1e-9;
+constexpr double kResponseExactTolerance = 1e-9;
 // Continuous settling is interpolated linearly between grid points every
 // t_s / 400; the exponential's curvature over one step is below 1e-5 of it.
 constexpr double kInterpolationTolerance = 1e-4;
@@ -37,7 +37,7 @@ TEST(StepResponse, IsTheFirstOrderExponential) {
   const TimeResponse r = StepResponse(FirstOrder(a), 5 / a, 200);
   ASSERT_EQ(r.time_s.size(), 201u);
   for (std::size_t k = 0; k < r.time_s.size(); ++k) {
-    EXPECT_NEAR(r.output[k], 1 - std::exp(-a * r.time_s[k]), kExactTolerance);
+    EXPECT_NEAR(r.output[k], 1 - std::exp(-a * r.time_s[k]), kResponseExactTolerance);
     EXPECT_EQ(r.reference[k], 1.0);
   }
 }
@@ -49,7 +49,7 @@ TEST(RampResponse, LagsTheRampByItsSlopeOverTheVelocityConstant) {
   for (std::size_t k = 0; k < r.time_s.size(); ++k) {
     const double t = r.time_s[k];
     EXPECT_NEAR(r.output[k], alpha * (t - (1 - std::exp(-a * t)) / a),
-                kExactTolerance * alpha / a);
+                kResponseExactTolerance * alpha / a);
     EXPECT_DOUBLE_EQ(r.reference[k], alpha * t);
   }
 }
@@ -61,7 +61,7 @@ TEST(RampResponse, StepsADiscreteLoopAtItsSamples) {
   const TimeResponse r = RampResponse(G, alpha, 50 * T);
   double y = 0;
   for (std::size_t k = 0; k < r.time_s.size(); ++k) {
-    EXPECT_NEAR(r.output[k], y, kExactTolerance * alpha * T) << "sample " << k;
+    EXPECT_NEAR(r.output[k], y, kResponseExactTolerance * alpha * T) << "sample " << k;
     y = p * y + (1 - p) * alpha * T * static_cast<double>(k);
   }
 }
@@ -82,7 +82,7 @@ TEST(SettlingTime, CountsWholeSamplesInDiscreteTime) {
   const TransferFunction G{Polynomial::Constant(1 - p), Polynomial({1, -p}), T};
   const int k = static_cast<int>(std::ceil(std::log(0.05) / std::log(p)));
   EXPECT_NEAR(SettlingTime_s(G, Options(k * T, 0.05, 1e-2)), k * T,
-              kExactTolerance * T);
+              kResponseExactTolerance * T);
 }
 
 TEST(SettlingTime, SeesASlowTailLeaveTheBandLongAfterTheWindow) {

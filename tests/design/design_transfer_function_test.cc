@@ -24,11 +24,11 @@ using Complex = std::complex<double>;
 
 // Roots from a companion matrix are exact to a few hundred ulps of the
 // largest root.
-constexpr double kRootTolerance = 1e-9;
+constexpr double kPolynomialRootTolerance = 1e-9;
 // Two exact discretisations of the same plant agree to rounding.
-constexpr double kExactTolerance = 1e-9;
+constexpr double kArithmeticExactTolerance = 1e-9;
 // The controller core runs in float: 24-bit mantissas, a few operations.
-constexpr double kFloatTolerance = 1e-5;
+constexpr double kFloatCoefficientTolerance = 1e-5;
 // A rational function evaluated two ways: a few products' rounding.
 constexpr double kAlgebraTolerance = 1e-12;
 // The reference quotes the poles to two digits.
@@ -62,7 +62,7 @@ TEST(Polynomial, FindsRootsSpanningFourDecadesToFullRelativePrecision) {
   const std::vector<Complex> expected = SortedByReal(roots);
   ASSERT_EQ(found.size(), expected.size());
   for (std::size_t k = 0; k < found.size(); ++k) {
-    EXPECT_LT(std::abs(found[k] - expected[k]), kRootTolerance * std::abs(expected[k]))
+    EXPECT_LT(std::abs(found[k] - expected[k]), kPolynomialRootTolerance * std::abs(expected[k]))
         << "root " << expected[k];
   }
 }
@@ -113,7 +113,7 @@ void ExpectSampledPlantMatchesSwitchedPlant(Phase phase) {
   disturbance.Reset(phase, 0.0, 0.0);
   for (std::size_t k = 0; k < step.time_s.size(); ++k) {
     const double i = plant.current_A() - disturbance.current_A();
-    EXPECT_NEAR(step.output[k], i, kExactTolerance * (1 + std::abs(i))) << "sample " << k;
+    EXPECT_NEAR(step.output[k], i, kArithmeticExactTolerance * (1 + std::abs(i))) << "sample " << k;
     plant.Advance(1.0, T);
     disturbance.Advance(0.0, T);
   }
@@ -139,7 +139,7 @@ TEST(SampledPlantTransferFunction, AgreesWithTheContinuousPlantAtTheSampleInstan
   ASSERT_EQ(discrete.output.size(), continuous.output.size());
   for (std::size_t k = 0; k < discrete.output.size(); ++k) {
     EXPECT_NEAR(discrete.output[k], continuous.output[k],
-                kExactTolerance * (1 + std::abs(discrete.output[k])));
+                kArithmeticExactTolerance * (1 + std::abs(discrete.output[k])));
   }
 }
 
@@ -178,7 +178,7 @@ TEST(DiscretePidTransferFunction, PredictsTheControllerCoreOutputSampleBySample)
     }
     u.push_back(y / a[0]);
     const double core = pid.Step(static_cast<float>(e.back()));
-    EXPECT_NEAR(u.back(), core, kFloatTolerance * (1 + std::abs(core))) << "sample " << k;
+    EXPECT_NEAR(u.back(), core, kFloatCoefficientTolerance * (1 + std::abs(core))) << "sample " << k;
   }
 }
 

@@ -23,15 +23,15 @@ namespace {
 
 // The core computes in float: relative rounding of a few 1e-7 per step,
 // accumulated over a few hundred steps of a stable loop.
-constexpr double kFloatTolerance = 1e-4;
+constexpr double kCoefficientFloatTolerance = 1e-4;
 // Probes either side of the gain margin, well beyond the precision of its
 // phase crossover.
 constexpr double kGainMarginProbe = 0.02;
 // A settling time summed sample by sample against one counted: rounding.
-constexpr double kRounding = 1e-9;
+constexpr double kSettlingRounding = 1e-9;
 // A delay leaves |L| and so the gain crossover as they are, and takes
 // exactly w_c T per sample there; bisection finds w_c to 1e-12 of a decade.
-constexpr double kCrossoverTolerance = 1e-6;
+constexpr double kDiscreteCrossoverTolerance = 1e-6;
 
 // The sampled loop, step by step: E_W computed from sample k is applied
 // from sample k + delay on.
@@ -95,7 +95,7 @@ TEST(DiscreteLoop, PredictsTheCoreLoopsStepResponseSampleBySample) {
   CoreLoop loop(model, Phase::kShortCircuit, kShortCircuitPid, spec);
   const double step_A = 10;
   for (std::size_t k = 0; k < predicted.output.size(); ++k) {
-    EXPECT_NEAR(loop.Step(step_A) / step_A, predicted.output[k], kFloatTolerance) << "sample " << k;
+    EXPECT_NEAR(loop.Step(step_A) / step_A, predicted.output[k], kCoefficientFloatTolerance) << "sample " << k;
   }
 }
 
@@ -110,7 +110,7 @@ TEST(DiscreteLoop, ReportsTheSettlingTimeTheCoreLoopShows) {
     if (std::abs(loop.Step(1.0) - 1.0) > band) last_outside = k;
   }
   EXPECT_NEAR(a.settling_time_from_response_s, (last_outside + 1) * spec.sample_time_s(),
-              kRounding * spec.sample_time_s());
+              kSettlingRounding * spec.sample_time_s());
 }
 
 TEST(DiscreteLoop, TracksTheArcsRampWithTheErrorAlphaOverKvDespiteTheArcVoltage) {
@@ -128,7 +128,7 @@ TEST(DiscreteLoop, TracksTheArcsRampWithTheErrorAlphaOverKvDespiteTheArcVoltage)
     const double reference = i0 + alpha_T * k;
     error = reference - loop.Step(reference);
   }
-  EXPECT_NEAR(error, a.ramp_tracking_error_A, kFloatTolerance * i0);
+  EXPECT_NEAR(error, a.ramp_tracking_error_A, kCoefficientFloatTolerance * i0);
 }
 
 TEST(DiscreteLoop, HasAGainMarginThatIsTheFactorToInstability) {
@@ -183,7 +183,7 @@ TEST(DiscreteLoop, PredictsTheSlowSlopeErrorAfterAReignitionThatTheStepResponseH
   // stride, (t - window) / 32 at most.
   const double measured = (last_outside + 1) * T;
   const double stride = (measured - 4 * r.spec.arc.settling_time_s) / 32;
-  EXPECT_NEAR(a.settling_time_after_switch_s, measured, std::max(stride, kRounding * T));
+  EXPECT_NEAR(a.settling_time_after_switch_s, measured, std::max(stride, kSettlingRounding * T));
   // Milliseconds after the switch, while the step response is long settled.
   EXPECT_GT(a.settling_time_after_switch_s, 5 * a.settling_time_from_response_s);
 }
@@ -206,7 +206,7 @@ TEST(DiscreteLoop, PredictsTheLeastSquaresRampRateOfThePhase) {
   }
   const double alpha = r.spec.arc.ramp_A_per_s;
   EXPECT_NEAR(a.ramp_rate_error, (covariance / variance - alpha) / std::abs(alpha),
-              kFloatTolerance);
+              kCoefficientFloatTolerance);
 }
 
 TEST(DiscreteLoop, LosesMarginWithEachSampleOfComputationDelay) {
@@ -220,7 +220,7 @@ TEST(DiscreteLoop, LosesMarginWithEachSampleOfComputationDelay) {
   // Two samples at the crossover w_c cost 2 w_c T radians.
   EXPECT_NEAR(none - two.margins.phase_margin_deg,
               2 * two.margins.gain_crossover_rad_per_s * spec.sample_time_s() * 180 / std::numbers::pi,
-              kCrossoverTolerance * none);
+              kDiscreteCrossoverTolerance * none);
 }
 
 }  // namespace

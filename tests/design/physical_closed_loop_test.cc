@@ -14,11 +14,12 @@
 #include "gmaw/design/pid_gains.h"
 #include "gmaw/log/weld_log.h"
 #include "gmaw/sim/physical_process.h"
+#include "testing/data_dir.h"
 
 namespace gmaw {
 namespace {
 
-const std::string kData = std::string(GMAW_SOURCE_DIR) + "/data/";
+using testing::kData;
 
 // The INTERFACES.md "late" threshold of the closed loop is 50 us; the
 // bound asked of re-ignition detection on the physical process is 100 us:

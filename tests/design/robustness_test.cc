@@ -13,7 +13,7 @@ namespace gmaw {
 namespace {
 
 // A factor of 1 +/- 0.3 applied to a parameter, and read back: rounding.
-constexpr double kRounding = 1e-12;
+constexpr double kRobustnessRounding = 1e-12;
 
 std::array<double, 5> Factors(const CircuitModel& m, const CircuitModel& nominal) {
   return {m.short_circuit.R1_ohm / nominal.short_circuit.R1_ohm,
@@ -34,10 +34,10 @@ TEST(PerturbedModels, StartWithEveryCornerOfTheBoxThenDrawInsideIt) {
     std::array<int, 5> signs{};
     const std::array<double, 5> f = Factors(models[k], nominal);
     for (std::size_t j = 0; j < f.size(); ++j) {
-      EXPECT_GE(f[j], 1 - options.perturbation - kRounding);
-      EXPECT_LE(f[j], 1 + options.perturbation + kRounding);
+      EXPECT_GE(f[j], 1 - options.perturbation - kRobustnessRounding);
+      EXPECT_LE(f[j], 1 + options.perturbation + kRobustnessRounding);
       if (k < 32) {
-        EXPECT_NEAR(std::abs(f[j] - 1), options.perturbation, kRounding);
+        EXPECT_NEAR(std::abs(f[j] - 1), options.perturbation, kRobustnessRounding);
         signs[j] = f[j] > 1 ? 1 : -1;
       }
     }

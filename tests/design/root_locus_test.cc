@@ -16,12 +16,12 @@ namespace {
 using Complex = std::complex<double>;
 
 // Quadratic roots by the companion matrix: rounding of the eigen-solver.
-constexpr double kRootTolerance = 1e-9;
+constexpr double kLocusRootTolerance = 1e-9;
 // At K = 1e-6 a pole has moved by about K times its residue (< 1e-5), at
 // K = 1e8 the closed-loop pole sits within 100 / K of the zero.
 constexpr double kLocusEndTolerance = 1e-3;
 // exp and log of doubles: a few ulps.
-constexpr double kRounding = 1e-12;
+constexpr double kLocusRounding = 1e-12;
 
 TEST(RootLocus, FollowsTheTextbookLocusOfAnIntegratorAndAPole) {
   // G = 1 / (s (s + a)): s^2 + a s + K = 0. Below K = a^2/4 both poles
@@ -34,9 +34,9 @@ TEST(RootLocus, FollowsTheTextbookLocusOfAnIntegratorAndAPole) {
     const double K = locus.gains[k];
     for (const auto& branch : locus.branches) {
       const Complex p = branch[k];
-      EXPECT_LT(std::abs(p * p + a * p + K), kRootTolerance * (a * a + K));
+      EXPECT_LT(std::abs(p * p + a * p + K), kLocusRootTolerance * (a * a + K));
       if (K > a * a / 4 * 1.01) {
-        EXPECT_NEAR(p.real(), -a / 2, kRootTolerance * a);
+        EXPECT_NEAR(p.real(), -a / 2, kLocusRootTolerance * a);
       } else if (K < a * a / 4 * 0.99) {
         EXPECT_EQ(p.imag(), 0.0);
         EXPECT_GE(p.real(), -a);
@@ -87,7 +87,7 @@ TEST(SettlingRegion, AsksTheDecayRateThatBringsAModeIntoTheBandInTime) {
   const SettlingRegion region{125e-6, 0.05};
   EXPECT_DOUBLE_EQ(region.decay_rate_per_s(), std::log(20.0) / 125e-6);
   // e^{-sigma t_s} = band: the region's edge is exactly the band.
-  EXPECT_NEAR(std::exp(-region.decay_rate_per_s() * 125e-6), 0.05, kRounding);
+  EXPECT_NEAR(std::exp(-region.decay_rate_per_s() * 125e-6), 0.05, kLocusRounding);
   // The z-plane image at 100 kHz: e^{-sigma T}.
   EXPECT_DOUBLE_EQ(region.z_radius(1e-5), std::exp(-std::log(20.0) * 1e-5 / 125e-6));
   EXPECT_THROW((SettlingRegion{0, 0.05}.decay_rate_per_s()), std::invalid_argument);
@@ -112,7 +112,7 @@ TEST(SettlingFromPoles, ReadsZPlanePolesThroughTheirSPlaneImage) {
   const std::vector<Complex> poles{{std::exp(-2e4 * T), 0}, {0, 0}};
   const PoleSettling s = SettlingFromPoles(poles, {}, 0.05, T, 0.1);
   EXPECT_TRUE(s.stable);
-  EXPECT_NEAR(s.decay_rate_per_s, 2e4, 2e4 * kRounding);
+  EXPECT_NEAR(s.decay_rate_per_s, 2e4, 2e4 * kLocusRounding);
 }
 
 TEST(SettlingFromPoles, NeverCallsAnUnstableLoopSettledEvenIfItsPoleIsCancelled) {

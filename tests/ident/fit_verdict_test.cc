@@ -34,7 +34,7 @@ WeldLog Log(std::uint64_t seed = 51, const CircuitModel& model = testing::FastCa
   return testing::SimulateLog(model, {.duration_s = 0.3, .seed = seed}).log;
 }
 
-ModelIdentification Identify(const std::vector<WeldLog>& logs, SourceParameters known = {},
+ModelIdentification FitLogs(const std::vector<WeldLog>& logs, SourceParameters known = {},
                              const IdentificationOptions& options = {}) {
   return IdentifyModel(logs, known, options);
 }
@@ -56,7 +56,7 @@ std::string Warnings(const ModelIdentification& id) {
 TEST(FitVerdict, AFitOfTheProcesssOwnCircuitIsUsableAndItsNoiseFloorIsTheTransducers) {
   const ProcessSimulation simulated =
       testing::SimulateLog(testing::FastCapacitorCircuit(), {.duration_s = 0.3, .seed = 51});
-  const ModelIdentification id = Identify({simulated.log});
+  const ModelIdentification id = FitLogs({simulated.log});
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   EXPECT_TRUE(id.verdict.usable) << id.verdict.Text();
   // The second differences see the transducer's noise and the ADC's
@@ -71,7 +71,7 @@ TEST(FitVerdict, AFitOfTheProcesssOwnCircuitIsUsableAndItsNoiseFloorIsTheTransdu
 TEST(FitVerdict, LInMillihenriesTypedAsHenriesIsRefusedAndNamed) {
   SourceParameters known;
   known.L_H *= 1e3;
-  const ModelIdentification id = Identify({Log()}, known);
+  const ModelIdentification id = FitLogs({Log()}, known);
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   EXPECT_FALSE(id.verdict.usable);
   EXPECT_THAT(Causes(id), HasSubstr("L in mH typed as H"));
@@ -80,7 +80,7 @@ TEST(FitVerdict, LInMillihenriesTypedAsHenriesIsRefusedAndNamed) {
 TEST(FitVerdict, AnInvertedCurrentIsRefusedNamedAndItsResidualCorrelationStaysACorrelation) {
   WeldLog log = Log();
   for (double& i : log.i_w_A) i = -i;
-  const ModelIdentification id = Identify({log});
+  const ModelIdentification id = FitLogs({log});
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   EXPECT_FALSE(id.verdict.usable);
   EXPECT_THAT(Causes(id), HasSubstr("current channel looks inverted"));
@@ -93,7 +93,7 @@ TEST(FitVerdict, AnInvertedCurrentIsRefusedNamedAndItsResidualCorrelationStaysAC
 TEST(FitVerdict, AnInvertedSourceVoltageIsRefusedAndNamed) {
   WeldLog log = Log();
   for (double& e : log.e_w_V) e = -e;
-  const ModelIdentification id = Identify({log});
+  const ModelIdentification id = FitLogs({log});
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   EXPECT_FALSE(id.verdict.usable);
   EXPECT_THAT(Causes(id), HasSubstr("E_W looks inverted"));
@@ -103,7 +103,7 @@ TEST(FitVerdict, SwappedOrInvertedVoltageChannelsAreNamedBeforeAnyFit) {
   WeldLog swapped = Log();
   std::swap(swapped.e_w_V, swapped.u_arc_V);
   try {
-    Identify({swapped});
+    FitLogs({swapped});
     ADD_FAILURE() << "a log with E_W and u_arc swapped was identified";
   } catch (const InputError& error) {
     EXPECT_THAT(error.what(), HasSubstr("are E_W and u_arc swapped"));
@@ -111,7 +111,7 @@ TEST(FitVerdict, SwappedOrInvertedVoltageChannelsAreNamedBeforeAnyFit) {
   WeldLog crossed = Log();
   std::swap(crossed.i_w_A, crossed.u_arc_V);
   try {
-    Identify({crossed});
+    FitLogs({crossed});
     ADD_FAILURE() << "a log with the current and u_arc swapped was identified";
   } catch (const InputError& error) {
     EXPECT_THAT(error.what(), HasSubstr("are the current and u_arc swapped"));
@@ -119,7 +119,7 @@ TEST(FitVerdict, SwappedOrInvertedVoltageChannelsAreNamedBeforeAnyFit) {
   WeldLog inverted = Log();
   for (double& u : inverted.u_arc_V) u = -u;
   try {
-    Identify({inverted});
+    FitLogs({inverted});
     ADD_FAILURE() << "a log with an inverted joint voltage was identified";
   } catch (const InputError& error) {
     EXPECT_THAT(error.what(), HasSubstr("joint-voltage channel looks inverted"));
@@ -131,7 +131,7 @@ TEST(FitVerdict, TimeInMillisecondsReadAsSecondsIsRefusedAndNamed) {
   for (double& t : log.time_s) t *= 1e3;
   log.sample_time_s *= 1e3;
   log.rate_Hz /= 1e3;
-  const ModelIdentification id = Identify({log});
+  const ModelIdentification id = FitLogs({log});
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   EXPECT_FALSE(id.verdict.usable);
   EXPECT_THAT(Causes(id), HasSubstr("time looks read in s where the log has ms"));
@@ -140,7 +140,7 @@ TEST(FitVerdict, TimeInMillisecondsReadAsSecondsIsRefusedAndNamed) {
 TEST(FitVerdict, AThresholdInsideTheArcsVoltageBandIsRefusedAndNamed) {
   IdentificationOptions options;
   options.segmentation.threshold_V = 24;  // the arcs run at 14 V + 50 mOhm x 100-300 A
-  const ModelIdentification id = Identify({Log()}, {}, options);
+  const ModelIdentification id = FitLogs({Log()}, {}, options);
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   EXPECT_FALSE(id.verdict.usable);
   EXPECT_THAT(Causes(id), HasSubstr("the phase threshold 24 V lies inside a band"));
@@ -149,7 +149,7 @@ TEST(FitVerdict, AThresholdInsideTheArcsVoltageBandIsRefusedAndNamed) {
 TEST(FitVerdict, AValueAtItsBoundIsNotFollowedByTheExperimentThatWouldSettleIt) {
   SourceParameters known;
   known.L_H *= 1e3;
-  const ModelIdentification id = Identify({Log()}, known);
+  const ModelIdentification id = FitLogs({Log()}, known);
   for (const PhaseIdentification* p : {&id.short_circuit, &id.arc}) {
     for (const std::string& w : p->warnings) {
       if (w.find("edge of its physical range") == std::string::npos) continue;
@@ -161,7 +161,7 @@ TEST(FitVerdict, AValueAtItsBoundIsNotFollowedByTheExperimentThatWouldSettleIt) 
 TEST(FitVerdict, AKnownSourceResistanceFarFromTheLogsIsRefusedAndNamed) {
   SourceParameters known;
   known.RL_ohm = 0.2;  // the truth is 16 mOhm
-  const ModelIdentification id = Identify({Log()}, known);
+  const ModelIdentification id = FitLogs({Log()}, known);
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   EXPECT_FALSE(id.verdict.usable);
   EXPECT_THAT(Causes(id), HasSubstr("the known RL_ohm = 0.2 ohm differs"));
@@ -171,7 +171,7 @@ TEST(FitVerdict, AKnownSourceResistanceFarFromTheLogsIsRefusedAndNamed) {
 
 TEST(FitVerdict, AWellDeterminedParameterHeldAtItsBoundMakesTheFitUnusable) {
   const std::vector<WeldLog> logs = {Log()};
-  ModelIdentification id = Identify(logs);
+  ModelIdentification id = FitLogs(logs);
   ASSERT_TRUE(JudgeIdentification(logs, id, {}).usable);
   ParameterEstimate& E_ac = id.arc.parameters[1];
   E_ac.at_bound = true;
@@ -195,7 +195,7 @@ TEST(FitVerdict, LogsAtThreeSetPointsFittedAsOneAreRefusedNamingThoseThatDisagre
   logs[0].path = "wire-feed-4.csv";
   logs[1].path = "wire-feed-6.csv";
   logs[2].path = "wire-feed-8.csv";
-  const ModelIdentification id = Identify(logs);
+  const ModelIdentification id = FitLogs(logs);
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   ASSERT_EQ(id.agreement.size(), 3u);
   EXPECT_FALSE(id.verdict.usable);
@@ -215,7 +215,7 @@ TEST(FitVerdict, LogsOfOneCircuitAtTwoSourceVoltagesAgree) {
   high.seed = 36;
   high.excitation.e_w_V = 26.0;
   const ModelIdentification id =
-      Identify({SimulateProcess(truth, low).log, SimulateProcess(truth, high).log});
+      FitLogs({SimulateProcess(truth, low).log, SimulateProcess(truth, high).log});
   ASSERT_EQ(id.agreement.size(), 2u);
   EXPECT_TRUE(id.verdict.usable) << id.verdict.Text();
   for (const LogAgreement& a : id.agreement) EXPECT_TRUE(a.fitted_alone && a.agrees()) << a.path;

@@ -21,7 +21,7 @@ using ::testing::HasSubstr;
 
 // The accuracy figure for the parameters a constant-E_W log
 // determines well (R_arc, E_ac, R1): within 2 % of the truth.
-constexpr double kAccuracy = 0.02;
+constexpr double kParameterAccuracy = 0.02;
 // A 95 % interval misses the truth one time in twenty by design:
 // identification_calibration_test checks that rate over 20 seeds. Each
 // single-log test here uses one fixed seed and asserts the interval only
@@ -38,7 +38,7 @@ struct Case {
   testing::SimulatedLogOptions log;
 };
 
-ModelIdentification Identify(const ProcessSimulation& simulation,
+ModelIdentification IdentifySimulation(const ProcessSimulation& simulation,
                              const IdentificationOptions& options = {}) {
   const std::vector<WeldLog> logs = {simulation.log};
   return IdentifyModel(logs, simulation.truth.model.known, options);
@@ -48,7 +48,7 @@ void ExpectWithinAccuracyAndInterval(const PhaseIdentification& phase,
                                      const CircuitModel& truth, int j) {
   const double value = PhaseParameters(truth, phase.phase)[static_cast<std::size_t>(j)];
   const ParameterEstimate& e = phase.parameters[static_cast<std::size_t>(j)];
-  EXPECT_NEAR(e.value / value, 1.0, kAccuracy) << e.name;
+  EXPECT_NEAR(e.value / value, 1.0, kParameterAccuracy) << e.name;
   EXPECT_LE(e.ci95_low, value) << e.name;
   EXPECT_GE(e.ci95_high, value) << e.name;
 }
@@ -57,7 +57,7 @@ TEST(IdentificationAccuracy, ThePapersCircuitAt100kHzGivesRarcEacAndR1WithinTwoP
   const CircuitModel truth = testing::PaperCircuit();
   const ProcessSimulation simulation =
       testing::SimulateLog(truth, {.duration_s = 2.0, .rate_Hz = 100e3, .seed = 11});
-  const ModelIdentification id = Identify(simulation);
+  const ModelIdentification id = IdentifySimulation(simulation);
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   ExpectWithinAccuracyAndInterval(id.arc, truth, 0);
   ExpectWithinAccuracyAndInterval(id.arc, truth, 1);
@@ -69,7 +69,7 @@ TEST(IdentificationAccuracy, ACircuitThatIsNotThePapersGivesAllFiveParametersWel
   const CircuitModel truth = testing::FastCapacitorCircuit();
   const ProcessSimulation simulation =
       testing::SimulateLog(truth, {.duration_s = 2.0, .rate_Hz = 100e3, .seed = 23});
-  const ModelIdentification id = Identify(simulation);
+  const ModelIdentification id = IdentifySimulation(simulation);
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   ExpectWithinAccuracyAndInterval(id.arc, truth, 0);
   ExpectWithinAccuracyAndInterval(id.arc, truth, 1);
@@ -86,7 +86,7 @@ TEST(IdentificationAccuracy, At20kHzTheIntervalsWidenToHoldTheTruth) {
   const CircuitModel truth = testing::FastCapacitorCircuit();
   const ProcessSimulation simulation =
       testing::SimulateLog(truth, {.duration_s = 2.0, .rate_Hz = 20e3, .seed = 22});
-  const ModelIdentification id = Identify(simulation);
+  const ModelIdentification id = IdentifySimulation(simulation);
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   ExpectWithinAccuracyAndInterval(id.arc, truth, 0);
   ExpectWithinAccuracyAndInterval(id.arc, truth, 1);
@@ -100,7 +100,7 @@ TEST(IdentificationAccuracy, TheFittedCurrentMseIsTheSimulatedNoiseVariance) {
   const ProcessSimulation simulation =
       testing::SimulateLog(testing::PaperCircuit(), {.duration_s = 1.0, .rate_Hz = 100e3, .seed = 13});
   const double variance = testing::CurrentNoiseVariance_A2(simulation.truth.options);
-  const ModelIdentification id = Identify(simulation);
+  const ModelIdentification id = IdentifySimulation(simulation);
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   for (const PhaseIdentification* phase : {&id.short_circuit, &id.arc}) {
     EXPECT_NEAR(phase->fit.mse_current_A2 / variance, 1.0, kNoiseAgreement) << PhaseName(phase->phase);
@@ -113,7 +113,7 @@ TEST(IdentificationAccuracy, TheFittedCurrentMseIsTheSimulatedNoiseVariance) {
 TEST(IdentificationAccuracy, WhiteNoiseLeavesWhiteResidualsAndAConstantInputNoCrossCorrelation) {
   const ProcessSimulation simulation =
       testing::SimulateLog(testing::PaperCircuit(), {.duration_s = 1.0, .rate_Hz = 50e3, .seed = 14});
-  const ModelIdentification id = Identify(simulation);
+  const ModelIdentification id = IdentifySimulation(simulation);
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   for (const PhaseIdentification* phase : {&id.short_circuit, &id.arc}) {
     EXPECT_TRUE(phase->residuals.white) << PhaseName(phase->phase);
@@ -126,7 +126,7 @@ TEST(IdentificationAccuracy, APrbsLogIsCheckedForResidualInputCorrelationAndPass
   const ProcessSimulation simulation = testing::SimulateLog(
       testing::PaperCircuit(),
       {.duration_s = 1.0, .rate_Hz = 50e3, .seed = 15, .excitation = ExcitationKind::kPrbs});
-  const ModelIdentification id = Identify(simulation);
+  const ModelIdentification id = IdentifySimulation(simulation);
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   for (const PhaseIdentification* phase : {&id.short_circuit, &id.arc}) {
     EXPECT_FALSE(phase->residuals.input_constant) << PhaseName(phase->phase);
@@ -140,7 +140,7 @@ TEST(IdentificationAccuracy, APrbsLogIsCheckedForResidualInputCorrelationAndPass
 TEST(IdentificationAccuracy, ThePapersTwoFaradCapacitorIsReportedAsPoorlyDeterminedWithTheExperimentThatWouldFixIt) {
   const ProcessSimulation simulation =
       testing::SimulateLog(testing::PaperCircuit(), {.duration_s = 1.0, .rate_Hz = 50e3, .seed = 16});
-  const ModelIdentification id = Identify(simulation);
+  const ModelIdentification id = IdentifySimulation(simulation);
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   const auto& warnings = id.short_circuit.warnings;
   EXPECT_THAT(warnings, ::testing::Contains(HasSubstr("R2_ohm")));
@@ -155,8 +155,8 @@ TEST(IdentificationAccuracy, TheJointVoltageFitDeterminesR1FarBetterThanTheCurre
       testing::SimulateLog(truth, {.duration_s = 1.0, .rate_Hz = 50e3, .seed = 17});
   IdentificationOptions joint;
   joint.outputs = FitOutputs::kCurrentAndVoltage;
-  const ModelIdentification current_only = Identify(simulation);
-  const ModelIdentification both = Identify(simulation, joint);
+  const ModelIdentification current_only = IdentifySimulation(simulation);
+  const ModelIdentification both = IdentifySimulation(simulation, joint);
   ASSERT_TRUE(current_only.IsUsable() && both.IsUsable());
   // The joint voltage u_arc = R1 i + v_c measures R1 almost directly.
   EXPECT_LT(both.short_circuit.parameters[0].relative_std_error,

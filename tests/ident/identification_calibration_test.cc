@@ -14,7 +14,7 @@
 namespace gmaw {
 namespace {
 
-constexpr int kSeeds = 20;
+constexpr int kCalibrationSeeds = 20;
 // The calibration figure. With a true coverage of 95 % the count
 // over 20 logs falls below 17 with probability 1.6 % (binomial), so a
 // count under 17 says the intervals are too narrow.
@@ -31,7 +31,7 @@ struct Coverage {
 
 Coverage Calibrate(const CircuitModel& truth, std::uint64_t first_seed) {
   Coverage coverage;
-  for (int seed = 0; seed < kSeeds; ++seed) {
+  for (int seed = 0; seed < kCalibrationSeeds; ++seed) {
     // Half a second at 50 kHz: some 40 short circuits, small enough for
     // 20 fits in well under a second.
     const ProcessSimulation simulation = testing::SimulateLog(
@@ -77,13 +77,13 @@ TEST(IdentificationCalibration, ThePapersCircuitIntervalsHoldTheTruthAt95Percent
   }
   // R2 with C = 2 F is not determined by half a second of constant E_W:
   // it is flagged in most logs, and is no part of the calibration claim.
-  EXPECT_LT(coverage.well_determined[Index(coverage, "R2_ohm")], kSeeds / 2);
+  EXPECT_LT(coverage.well_determined[Index(coverage, "R2_ohm")], kCalibrationSeeds / 2);
 }
 
 TEST(IdentificationCalibration, ACircuitWithAFastCapacitorHasEveryIntervalCalibrated) {
   const Coverage coverage = Calibrate(testing::FastCapacitorCircuit(), 200);
   for (std::size_t k = 0; k < coverage.names.size(); ++k) {
-    EXPECT_EQ(coverage.well_determined[k], kSeeds) << coverage.names[k];
+    EXPECT_EQ(coverage.well_determined[k], kCalibrationSeeds) << coverage.names[k];
     EXPECT_GE(coverage.covered[k], kMinCovered) << coverage.names[k];
   }
 }

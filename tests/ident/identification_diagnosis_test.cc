@@ -20,7 +20,7 @@ namespace {
 
 constexpr double kRate_Hz = 100e3;
 constexpr double kDuration_s = 1.0;  // about 90 short circuits and arcs
-constexpr int kSeeds = 5;
+constexpr int kDiagnosisSeeds = 5;
 // The brief's figure: the right kind named in at least 4 of 5 seeds.
 constexpr int kRequiredDetections = 4;
 
@@ -30,7 +30,7 @@ bool AnyFinding(const PhaseIdentification& phase) {
          d.time_in_phase.drift || d.time_in_phase.growing || d.delay.significant;
 }
 
-ModelIdentification Identify(const WeldLog& log) {
+ModelIdentification IdentifyLog(const WeldLog& log) {
   IdentificationOptions options;
   return IdentifyModel({log}, SourceParameters{}, options);
 }
@@ -67,11 +67,11 @@ WeldLog PhysicalLog(Effect effect, std::uint64_t seed) {
 template <typename Detected>
 int CountDetections(Effect effect, const char* name, Detected detected) {
   int count = 0;
-  for (int seed = 1; seed <= kSeeds; ++seed) {
-    const ModelIdentification id = Identify(PhysicalLog(effect, static_cast<std::uint64_t>(seed)));
+  for (int seed = 1; seed <= kDiagnosisSeeds; ++seed) {
+    const ModelIdentification id = IdentifyLog(PhysicalLog(effect, static_cast<std::uint64_t>(seed)));
     count += detected(id) ? 1 : 0;
   }
-  std::cout << name << ": named in " << count << " of " << kSeeds << " seeds\n";
+  std::cout << name << ": named in " << count << " of " << kDiagnosisSeeds << " seeds\n";
   return count;
 }
 
@@ -82,13 +82,13 @@ bool Warns(const PhaseIdentification& phase, const std::string& words) {
 
 TEST(IdentificationDiagnosis, StaysSilentOnTheCircuitsOwnLogs) {
   int alarms = 0;
-  for (int seed = 1; seed <= kSeeds; ++seed) {
+  for (int seed = 1; seed <= kDiagnosisSeeds; ++seed) {
     testing::SimulatedLogOptions options{.duration_s = kDuration_s, .rate_Hz = kRate_Hz,
                                          .seed = static_cast<std::uint64_t>(40 + seed)};
     // PRBS and constant E_W, on the paper's circuit and one that is not.
     options.excitation = seed % 2 ? ExcitationKind::kPrbs : ExcitationKind::kConstant;
     const CircuitModel truth = seed <= 3 ? testing::PaperCircuit() : testing::FastCapacitorCircuit();
-    const ModelIdentification id = Identify(testing::SimulateLog(truth, options).log);
+    const ModelIdentification id = IdentifyLog(testing::SimulateLog(truth, options).log);
     alarms += AnyFinding(id.short_circuit) + AnyFinding(id.arc);
   }
   EXPECT_EQ(alarms, 0);

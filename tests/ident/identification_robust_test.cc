@@ -20,9 +20,9 @@ namespace {
 using ::testing::HasSubstr;
 
 // The accuracy figure for R_arc, E_ac and R1.
-constexpr double kAccuracy = 0.02;
+constexpr double kRobustAccuracy = 0.02;
 
-ModelIdentification Identify(const std::vector<WeldLog>& logs,
+ModelIdentification IdentifyLogs(const std::vector<WeldLog>& logs,
                              const IdentificationOptions& options = {}) {
   return IdentifyModel(logs, SourceParameters{}, options);
 }
@@ -47,15 +47,15 @@ TEST(IdentificationRobust, HubersLossKeepsTheArcWithinTwoPercentWhereLeastSquare
       WithSpikes(testing::SimulateLog(truth, {.duration_s = 1.0, .seed = 31}).log)};
   IdentificationOptions huber;
   huber.loss = ResidualLoss::kHuber;
-  const ModelIdentification squared = Identify(logs);
-  const ModelIdentification robust = Identify(logs, huber);
+  const ModelIdentification squared = IdentifyLogs(logs);
+  const ModelIdentification robust = IdentifyLogs(logs, huber);
   ASSERT_TRUE(squared.IsUsable() && robust.IsUsable()) << robust.UnusableReason();
-  EXPECT_GT(RelativeError(squared.arc.parameters[1], truth.arc.E_ac_V), kAccuracy)
+  EXPECT_GT(RelativeError(squared.arc.parameters[1], truth.arc.E_ac_V), kRobustAccuracy)
       << "the spikes must matter, or this test shows nothing";
-  EXPECT_LT(RelativeError(robust.arc.parameters[0], truth.arc.R_arc_ohm), kAccuracy);
-  EXPECT_LT(RelativeError(robust.arc.parameters[1], truth.arc.E_ac_V), kAccuracy);
+  EXPECT_LT(RelativeError(robust.arc.parameters[0], truth.arc.R_arc_ohm), kRobustAccuracy);
+  EXPECT_LT(RelativeError(robust.arc.parameters[1], truth.arc.E_ac_V), kRobustAccuracy);
   EXPECT_LT(RelativeError(robust.short_circuit.parameters[0], truth.short_circuit.R1_ohm),
-            2 * kAccuracy);
+            2 * kRobustAccuracy);
 }
 
 TEST(IdentificationRobust, TheMeasuredInitialCurrentIsHeldAndStillFitsTheArc) {
@@ -63,7 +63,7 @@ TEST(IdentificationRobust, TheMeasuredInitialCurrentIsHeldAndStillFitsTheArc) {
   const std::vector<WeldLog> logs = {testing::SimulateLog(truth, {.duration_s = 1.0, .seed = 32}).log};
   IdentificationOptions measured;
   measured.initial_current = InitialCurrent::kMeasured;
-  const ModelIdentification id = Identify(logs, measured);
+  const ModelIdentification id = IdentifyLogs(logs, measured);
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   // Each segment starts from its first logged sample, noise and all.
   const auto& segments = id.segments.front();
@@ -73,8 +73,8 @@ TEST(IdentificationRobust, TheMeasuredInitialCurrentIsHeldAndStillFitsTheArc) {
     EXPECT_EQ(id.arc.initial_currents_A[k], logs.front().i_w_A[segment.begin]);
     ++k;
   }
-  EXPECT_LT(RelativeError(id.arc.parameters[0], truth.arc.R_arc_ohm), kAccuracy);
-  EXPECT_LT(RelativeError(id.arc.parameters[1], truth.arc.E_ac_V), kAccuracy);
+  EXPECT_LT(RelativeError(id.arc.parameters[0], truth.arc.R_arc_ohm), kRobustAccuracy);
+  EXPECT_LT(RelativeError(id.arc.parameters[1], truth.arc.E_ac_V), kRobustAccuracy);
 }
 
 TEST(IdentificationRobust, TheGlobalSearchEndsAtTheSameOptimumAsTheLocalFit) {
@@ -86,8 +86,8 @@ TEST(IdentificationRobust, TheGlobalSearchEndsAtTheSameOptimumAsTheLocalFit) {
   // at the optimum from anywhere in its basin, and the sanitizer build
   // runs this ten times slower.
   global.global_max_evaluations = 300;
-  const ModelIdentification local = Identify(logs);
-  const ModelIdentification searched = Identify(logs, global);
+  const ModelIdentification local = IdentifyLogs(logs);
+  const ModelIdentification searched = IdentifyLogs(logs, global);
   ASSERT_TRUE(local.IsUsable() && searched.IsUsable());
   EXPECT_TRUE(searched.short_circuit.summary.global_search);
   for (const Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
@@ -110,15 +110,15 @@ TEST(IdentificationRobust, SamplesAtAdcFullScaleAreLeftOutCountedAndDoNotBiasThe
   // for an acquisition system's export.
   const std::vector<WeldLog> logs = {ParseWeldLog(FormatWeldLog(simulation.log), "clipped.csv")};
   ASSERT_FALSE(logs.front().current_saturated.empty());
-  const ModelIdentification id = Identify(logs);
+  const ModelIdentification id = IdentifyLogs(logs);
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   const std::size_t counted = id.short_circuit.exclusions.samples_current_full_scale +
                               id.arc.exclusions.samples_current_full_scale;
   EXPECT_GT(counted, 0u);
   EXPECT_LE(counted, logs.front().current_saturated.size());
   EXPECT_THAT(id.short_circuit.warnings, ::testing::Contains(HasSubstr("full scale")));
-  EXPECT_LT(RelativeError(id.arc.parameters[0], truth.arc.R_arc_ohm), kAccuracy);
-  EXPECT_LT(RelativeError(id.arc.parameters[1], truth.arc.E_ac_V), kAccuracy);
+  EXPECT_LT(RelativeError(id.arc.parameters[0], truth.arc.R_arc_ohm), kRobustAccuracy);
+  EXPECT_LT(RelativeError(id.arc.parameters[1], truth.arc.E_ac_V), kRobustAccuracy);
 }
 
 TEST(IdentificationRobust, LogsAtTwoOperatingPointsTogetherSeparateTheArcsResistanceFromItsVoltage) {
@@ -130,8 +130,8 @@ TEST(IdentificationRobust, LogsAtTwoOperatingPointsTogetherSeparateTheArcsResist
   high.excitation.e_w_V = 26.0;  // the arc's current settles 50 A higher
   const std::vector<WeldLog> one = {SimulateProcess(truth, low).log};
   const std::vector<WeldLog> both = {one.front(), SimulateProcess(truth, high).log};
-  const ModelIdentification single = Identify(one);
-  const ModelIdentification multi = Identify(both);
+  const ModelIdentification single = IdentifyLogs(one);
+  const ModelIdentification multi = IdentifyLogs(both);
   ASSERT_TRUE(single.IsUsable() && multi.IsUsable());
   EXPECT_EQ(multi.sources.size(), 2u);
   EXPECT_GT(multi.arc.fit.segments, single.arc.fit.segments);
@@ -143,7 +143,7 @@ TEST(IdentificationRobust, ValidationScoresALogItWasNotFittedOnAtTheNoiseLevel) 
   const CircuitModel truth = testing::PaperCircuit();
   const std::vector<WeldLog> fit = {testing::SimulateLog(truth, {.duration_s = 0.5, .seed = 37}).log};
   const ProcessSimulation other = testing::SimulateLog(truth, {.duration_s = 0.5, .seed = 38});
-  const ModelIdentification id = Identify(fit);
+  const ModelIdentification id = IdentifyLogs(fit);
   ASSERT_TRUE(id.IsUsable());
   const ModelValidation validation = ValidateModel(id.model, other.log, {});
   const double variance = testing::CurrentNoiseVariance_A2(other.truth.options);

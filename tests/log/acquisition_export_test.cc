@@ -81,7 +81,7 @@ void ExpectSameSamples(const WeldLog& read) {
   EXPECT_NEAR(read.rate_Hz, 100e3, 1.0);
 }
 
-std::string ErrorOf(const std::string& text, const LogReadOptions& options) {
+std::string ExportErrorOf(const std::string& text, const LogReadOptions& options) {
   return testing::InputErrorOf([&] { ParseWeldLog(text, "export.csv", options); });
 }
 
@@ -135,7 +135,7 @@ TEST(AcquisitionExport, AMonitorsExportWithoutTimeReadsToTheSameSamplesAtTheRate
   const std::string text = "Device,WeldMonitor 3\nRate,100 kHz\n\n\"Weld Current (A)\",\"Arc Voltage (V)\"\n" +
                            Rows(',', false, 1.0, 1.0, /*with_time=*/false);
   LogReadOptions options = Checked();
-  EXPECT_THAT(ErrorOf(text, options), AllOf(HasSubstr("no time column"), HasSubstr("--rate-Hz")));
+  EXPECT_THAT(ExportErrorOf(text, options), AllOf(HasSubstr("no time column"), HasSubstr("--rate-Hz")));
   options.rate_Hz = 100e3;
   ExpectSameSamples(ParseWeldLog(text, "monitor.csv", options));
 }
@@ -164,7 +164,7 @@ TEST(AcquisitionExport, RecognisesEachSignalsUsualNamesWithTheirUnits) {
 
 TEST(AcquisitionExport, UsesANameWithoutAUnitOnlyWhenUnitsGivesIt) {
   const std::string text = "Time,Current,Voltage\n0,100,20\n1,101,21\n";
-  EXPECT_THAT(ErrorOf(text, {}), AllOf(HasSubstr("no time column"),
+  EXPECT_THAT(ExportErrorOf(text, {}), AllOf(HasSubstr("no time column"),
                                        HasSubstr("'Time' names it but carries no unit")));
   LogReadOptions options;
   options.ParseUnitsFlag("time=ms,iw=A,uarc=V");
@@ -174,7 +174,7 @@ TEST(AcquisitionExport, UsesANameWithoutAUnitOnlyWhenUnitsGivesIt) {
 TEST(AcquisitionExport, RefusesUnitsThatContradictTheHeader) {
   LogReadOptions options;
   options.ParseUnitsFlag("time=s");
-  EXPECT_THAT(ErrorOf("Time [ms],I [A],U [V]\n0,1,2\n1,1,2\n", options),
+  EXPECT_THAT(ExportErrorOf("Time [ms],I [A],U [V]\n0,1,2\n1,1,2\n", options),
               AllOf(HasSubstr("export.csv:1:"), HasSubstr("'Time [ms]' is in ms by its name"),
                     HasSubstr("--units time=s says otherwise")));
 }
@@ -182,13 +182,13 @@ TEST(AcquisitionExport, RefusesUnitsThatContradictTheHeader) {
 TEST(AcquisitionExport, RebuildsTimeThatRepeatsFromTheRateAndSaysSoWhenNotGiven) {
   // %.2e at 100 kHz: 1.00e-02, 1.00e-02, ... after 10 ms.
   const std::string text = "t_s,i_w_A,u_arc_V\n" + Rows(',', false, 1.0, 1.0, true, "%.2e");
-  const std::string error = ErrorOf(text, Checked());
+  const std::string error = ExportErrorOf(text, Checked());
   EXPECT_THAT(error, AllOf(HasSubstr("time does not increase"), HasSubstr("--rate-Hz")));
   LogReadOptions options = Checked();
   options.rate_Hz = 100e3;
   ExpectSameSamples(ParseWeldLog(text, "weld.csv", options));
   options.rate_Hz = 50e3;
-  EXPECT_THAT(ErrorOf(text, options), HasSubstr("differ by more than 2 %"));
+  EXPECT_THAT(ExportErrorOf(text, options), HasSubstr("differ by more than 2 %"));
 }
 
 TEST(AcquisitionExport, HoldsASourceVoltageGivenAsConstantAndRefusesItBesideAColumn) {
@@ -197,26 +197,26 @@ TEST(AcquisitionExport, HoldsASourceVoltageGivenAsConstantAndRefusesItBesideACol
   options.constant_source_voltage_V = 22;
   const WeldLog log = ParseWeldLog("t_s,i_w_A,u_arc_V\n0,1,2\n1,1,2\n", "weld.csv", options);
   EXPECT_THAT(log.e_w_V, ::testing::ElementsAre(22.0, 22.0));
-  EXPECT_THAT(ErrorOf("t_s,e_w_V,i_w_A,u_arc_V\n0,21,1,2\n1,21,1,2\n", options),
+  EXPECT_THAT(ExportErrorOf("t_s,e_w_V,i_w_A,u_arc_V\n0,21,1,2\n1,21,1,2\n", options),
               HasSubstr("--e-w-V 22 is for a log without a source voltage column"));
   options.constant_source_voltage_V = 250;
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,1,2\n", options),
+  EXPECT_THAT(ExportErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,1,2\n", options),
               HasSubstr("--e-w-V: 250 V is outside the accepted range (0, 200] V"));
 }
 
 TEST(AcquisitionExport, RefusesValuesNoWeldHasNamingTheColumnAndTheLikelyUnitMistake) {
   const std::string ms_as_s = "t_s,i_w_A,u_arc_V\n" + Rows(',', false, 1e-3, 1.0);
-  EXPECT_THAT(ErrorOf(ms_as_s, Checked()),
+  EXPECT_THAT(ExportErrorOf(ms_as_s, Checked()),
               AllOf(HasSubstr("column 't_s'"), HasSubstr("sample rate of 100 Hz"),
                     HasSubstr("time in ms read as s")));
   const std::string amperes_as_kA = "t_s,i_w_kA,u_arc_V\n" + Rows(',', false, 1.0, 1.0);
-  EXPECT_THAT(ErrorOf(amperes_as_kA, Checked()),
+  EXPECT_THAT(ExportErrorOf(amperes_as_kA, Checked()),
               AllOf(HasSubstr("column 'i_w_kA'"), HasSubstr("beyond the 2 kA"),
                     HasSubstr("in A, not kA")));
   const std::string kA_as_A = "t_s,i_w_A,u_arc_V\n" + Rows(',', false, 1.0, 1e3);
-  EXPECT_THAT(ErrorOf(kA_as_A, Checked()),
+  EXPECT_THAT(ExportErrorOf(kA_as_A, Checked()),
               AllOf(HasSubstr("column 'i_w_A'"), HasSubstr("kA read as A")));
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,100,2000\n1e-5,100,2000\n", Checked()),
+  EXPECT_THAT(ExportErrorOf("t_s,i_w_A,u_arc_V\n0,100,2000\n1e-5,100,2000\n", Checked()),
               AllOf(HasSubstr("column 'u_arc_V'"), HasSubstr("2000 V"), HasSubstr("mV")));
 }
 

@@ -31,7 +31,7 @@ using ::testing::StartsWith;
 // (1e-3, 1e-6): one rounding, so a few ulps of the value.
 constexpr double kUnitConversionTolerance = 1e-12;
 
-std::string ErrorOf(std::string_view text, const LogReadOptions& options = {}) {
+std::string ReaderErrorOf(std::string_view text, const LogReadOptions& options = {}) {
   return testing::InputErrorOf([&] { ParseWeldLog(text, "weld.csv", options); });
 }
 
@@ -109,7 +109,7 @@ TEST(WeldLogReader, LetsUnitsGiveTheUnitANameLacksButNotContradictOne) {
   options.ParseUnitsFlag("time=us");
   const WeldLog log = ParseWeldLog("time,i_w_A,u_arc_V\n0,1,2\n20,1,2\n", "weld.csv", options);
   EXPECT_NEAR(log.time_s[1], 20e-6, kUnitConversionTolerance);
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n20,1,2\n", options),
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n20,1,2\n", options),
               HasSubstr("'t_s' is in s by its name, but --units time=us says otherwise"));
 }
 
@@ -139,31 +139,31 @@ TEST(WeldLogReader, RefusesBadColumnAndUnitFlagsNamingTheItem) {
 }
 
 TEST(WeldLogReader, NamesTheMissingColumnAndWhatTheHeaderHas) {
-  EXPECT_THAT(ErrorOf("# rig: 2\ntime,i_w_A,u_arc_V\n0,1,2\n"),
+  EXPECT_THAT(ReaderErrorOf("# rig: 2\ntime,i_w_A,u_arc_V\n0,1,2\n"),
               AllOf(StartsWith("weld.csv:2: no time column"), HasSubstr("t_ms"),
                     HasSubstr("'time', 'i_w_A', 'u_arc_V'")));
-  EXPECT_THAT(ErrorOf("t_s,i_w_A\n0,1\n1,2\n"), StartsWith("weld.csv:1: no arc voltage column"));
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A\n0,1\n1,2\n"), StartsWith("weld.csv:1: no arc voltage column"));
   LogReadOptions ident;
   ident.require_source_voltage = true;
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,2,3\n", ident),
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,2,3\n", ident),
               StartsWith("weld.csv:1: no source voltage column"));
   LogReadOptions renamed;
   renamed.ParseColumnsFlag("time=Zeit");
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,2,3\n", renamed),
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,2,3\n", renamed),
               HasSubstr("no column named 'Zeit'"));
 }
 
 TEST(WeldLogReader, RefusesTwoColumnsForOneSignal) {
-  EXPECT_THAT(ErrorOf("t_s,t_ms,i_w_A,u_arc_V\n0,0,1,2\n1,1,2,3\n"),
+  EXPECT_THAT(ReaderErrorOf("t_s,t_ms,i_w_A,u_arc_V\n0,0,1,2\n1,1,2,3\n"),
               HasSubstr("more than one time column: 't_s' (column 1) and 't_ms' (column 2)"));
 }
 
 TEST(WeldLogReader, NamesLineAndColumnOfAMalformedNumber) {
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,2x5,3\n"),
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,2x5,3\n"),
               StartsWith("weld.csv:3:4: column 'i_w_A': unexpected 'x' in '2x5'"));
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,abc,3\n"),
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,abc,3\n"),
               StartsWith("weld.csv:3:3: column 'i_w_A': expected a number, found 'abc'"));
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,,3\n"),
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,,3\n"),
               StartsWith("weld.csv:3:3: column 'i_w_A': empty field"));
 }
 
@@ -172,13 +172,13 @@ TEST(WeldLogReader, RefusesACellThatIsNotOneWholeNumberNamingLineAndColumn) {
   // column named is where the cell stops being a number.
   for (const char* cell : {"+-5", "-+5", "--5", "++5", "5-", "1e", "1e+", ".", "-", "+", "5x",
                            "1.2.3", "1e5e3", "- 5", "0x10", "5 6"}) {
-    EXPECT_THAT(ErrorOf(std::string("t_s,i_w_A,u_arc_V\n0,1,2\n1,") + cell + ",3\n"),
+    EXPECT_THAT(ReaderErrorOf(std::string("t_s,i_w_A,u_arc_V\n0,1,2\n1,") + cell + ",3\n"),
                 AllOf(StartsWith("weld.csv:3:"), HasSubstr("column 'i_w_A': ")))
         << cell;
   }
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,+-5,3\n"),
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,+-5,3\n"),
               StartsWith("weld.csv:3:3: column 'i_w_A': expected a number, found '+-5'"));
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,5-,3\n"),
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,5-,3\n"),
               StartsWith("weld.csv:3:4: column 'i_w_A': unexpected '-' in '5-'"));
 }
 
@@ -190,7 +190,7 @@ TEST(WeldLogReader, ReadsASignOnceDigitsADecimalSeparatorAndAnExponent) {
   EXPECT_THAT(log.u_arc_V, ElementsAre(-5.0, 5.0, 200.0, -0.25));
   const WeldLog comma = ParseWeldLog("t_s;i_w_A;u_arc_V\n0;+1,5;-2,5\n1;-,5;3\n", "weld.csv");
   EXPECT_THAT(comma.i_w_A, ElementsAre(1.5, -0.5));
-  EXPECT_THAT(ErrorOf("t_s;i_w_A;u_arc_V\n0;+-1,5;2\n1;2;3\n"), StartsWith("weld.csv:2:3:"));
+  EXPECT_THAT(ReaderErrorOf("t_s;i_w_A;u_arc_V\n0;+-1,5;2\n1;2;3\n"), StartsWith("weld.csv:2:3:"));
 }
 
 TEST(WeldLogReader, ReadsCrLfAndCrlfLineEndsAlike) {
@@ -217,7 +217,7 @@ TEST(WeldLogReader, ReadsCrLfAndCrlfLineEndsAlike) {
     }
     EXPECT_EQ(reader.Finish().u_arc_V, expected.u_arc_V);
     // Lines are counted at CRs too: the bad row is named at its line.
-    EXPECT_THAT(ErrorOf(text + "3,x,1" + line_end),
+    EXPECT_THAT(ReaderErrorOf(text + "3,x,1" + line_end),
                 StartsWith("weld.csv:7:3:"));
   }
   // Mixed ends, as a log edited on two systems has them.
@@ -226,38 +226,38 @@ TEST(WeldLogReader, ReadsCrLfAndCrlfLineEndsAlike) {
 }
 
 TEST(WeldLogReader, RefusesNanAndInfinity) {
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,nan\n1,2,3\n"),
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,nan\n1,2,3\n"),
               StartsWith("weld.csv:2:5: column 'u_arc_V': 'nan' is not a finite number"));
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,-inf,1\n1,2,3\n"), StartsWith("weld.csv:2:3:"));
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1e999,1\n1,2,3\n"), StartsWith("weld.csv:2:3:"));
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,-inf,1\n1,2,3\n"), StartsWith("weld.csv:2:3:"));
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1e999,1\n1,2,3\n"), StartsWith("weld.csv:2:3:"));
 }
 
 TEST(WeldLogReader, RefusesTimeThatDoesNotIncrease) {
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,1,2\n1,1,2\n"),
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,1,2\n1,1,2\n"),
               StartsWith("weld.csv:4:1: time does not increase: 1 follows 1 at line 3"));
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n-1,1,2\n"), StartsWith("weld.csv:3:1:"));
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n-1,1,2\n"), StartsWith("weld.csv:3:1:"));
 }
 
 TEST(WeldLogReader, RefusesEmptyAndSampleLessLogs) {
-  EXPECT_THAT(ErrorOf(""), StartsWith("weld.csv:1: empty weld log"));
-  EXPECT_THAT(ErrorOf("# only: metadata\n\n"), HasSubstr("empty weld log"));
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n"), HasSubstr("only 0 sample(s)"));
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n"), HasSubstr("only 1 sample(s)"));
+  EXPECT_THAT(ReaderErrorOf(""), StartsWith("weld.csv:1: empty weld log"));
+  EXPECT_THAT(ReaderErrorOf("# only: metadata\n\n"), HasSubstr("empty weld log"));
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n"), HasSubstr("only 0 sample(s)"));
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n"), HasSubstr("only 1 sample(s)"));
 }
 
 TEST(WeldLogReader, RefusesATruncatedLastLine) {
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,1"),
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,1"),
               StartsWith("weld.csv:3:4: truncated last line: row has 2 field(s)"));
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,1,2"),
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n1,1,2"),
               StartsWith("weld.csv:3:6: truncated last line: the file does not end"));
 }
 
 TEST(WeldLogReader, RefusesRowsWithTooFewOrTooManyFields) {
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1\n1,1,2\n"),
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1\n1,1,2\n"),
               StartsWith("weld.csv:2:4: row has 2 field(s), the header has 3"));
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2,3\n1,1,2\n"),
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2,3\n1,1,2\n"),
               StartsWith("weld.csv:2:6: more fields than the header's 3 columns"));
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n\n1,1,2\n"),
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n\n1,1,2\n"),
               StartsWith("weld.csv:3: empty row between samples"));
 }
 
@@ -265,9 +265,9 @@ TEST(WeldLogReader, AcceptsCommentsBetweenRowsAndBlankLinesAtTheEnd) {
   const WeldLog log = ParseWeldLog(
       "t_s,i_w_A,u_arc_V\n0,1,2\n# torch moved\n1, 2 ,+3\n\n  \r\n# end of weld\n", "weld.csv");
   EXPECT_THAT(log.u_arc_V, ElementsAre(2.0, 3.0));
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n \t\n1,1,2\n"),
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n \t\n1,1,2\n"),
               StartsWith("weld.csv:3: empty row between samples"));
-  EXPECT_THAT(ErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n# note\n1,x,2\n"), StartsWith("weld.csv:4:3:"));
+  EXPECT_THAT(ReaderErrorOf("t_s,i_w_A,u_arc_V\n0,1,2\n# note\n1,x,2\n"), StartsWith("weld.csv:4:3:"));
 }
 
 TEST(WeldLogReader, ReportsSampleRateJitterAndGaps) {

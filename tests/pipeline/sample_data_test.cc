@@ -18,11 +18,12 @@
 #include "gmaw/core/json_file.h"
 #include "gmaw/log/weld_log.h"
 #include "testing/scratch_dir.h"
+#include "testing/data_dir.h"
 
 namespace gmaw {
 namespace {
 
-const std::string kData = std::string(GMAW_SOURCE_DIR) + "/data/";
+using testing::kData;
 
 TEST(SampleData, RegenerateShRemakesTheOpenLoopLogAndItsTruthByteForByte) {
   const std::filesystem::path out = std::filesystem::temp_directory_path() /

@@ -17,7 +17,7 @@ namespace {
 
 constexpr int kSamples = 200000;
 // Four standard errors: exceeded once in 16 000 runs by chance.
-constexpr double kStandardErrors = 4.0;
+constexpr double kAcquisitionStandardErrors = 4.0;
 // The Kolmogorov-Smirnov distance of n draws from their own law stays under
 // 1.95 / sqrt(n) with probability 0.999.
 constexpr double kKolmogorovSmirnov999 = 1.95;
@@ -42,8 +42,8 @@ TEST(Acquisition, CurrentNoiseIsCentredWithTheConfiguredDeviation) {
   double m2 = 0;
   for (const double n : noise) m2 += (n - mean) * (n - mean);
   const double sd = std::sqrt(m2 / (kSamples - 1));
-  EXPECT_NEAR(mean, 0.0, kStandardErrors * 3.0 / std::sqrt(kSamples));
-  EXPECT_NEAR(sd, 3.0, kStandardErrors * 3.0 / std::sqrt(2.0 * kSamples));
+  EXPECT_NEAR(mean, 0.0, kAcquisitionStandardErrors * 3.0 / std::sqrt(kSamples));
+  EXPECT_NEAR(sd, 3.0, kAcquisitionStandardErrors * 3.0 / std::sqrt(2.0 * kSamples));
 }
 
 TEST(Acquisition, VoltageNoiseIsGaussianOutToItsTails) {
@@ -69,7 +69,7 @@ TEST(Acquisition, VoltageNoiseIsGaussianOutToItsTails) {
   const double expected_tail = 2 * (1 - StandardNormalCdf(3.5)) * kSamples;
   EXPECT_GT(tail, 0);
   EXPECT_NEAR(static_cast<double>(tail), expected_tail,
-              kStandardErrors * std::sqrt(expected_tail));
+              kAcquisitionStandardErrors * std::sqrt(expected_tail));
 }
 
 TEST(Acquisition, TheSourceVoltageIsLoggedAsCommanded) {

@@ -19,7 +19,7 @@ namespace {
 
 // A sample mean is off by more than four standard errors once in 16 000
 // runs of a normal statistic; the fixed seeds make each test repeatable.
-constexpr double kStandardErrors = 4.0;
+constexpr double kTransferStandardErrors = 4.0;
 // The instants the coupled model solves for in closed form: rounding only.
 constexpr double kInstantRelativeTolerance = 1e-12;
 // The coupled model's laws are log-normal fits of the durations' images
@@ -72,12 +72,12 @@ TEST(RenewalTransfer, DurationsHaveThePapersOpenLoopMeansAndDeviations) {
   RenewalTransfer again(RenewalTransferOptions{}, 8);
   const Statistics shorts = Of(Durations(again, Phase::kShortCircuit, kPhases, 150));
   // Table 9, open loop: arc 8.7 +/- 2.4 ms, short circuit 2.5 +/- 0.6 ms.
-  EXPECT_NEAR(arcs.mean, 8.7e-3, kStandardErrors * 2.4e-3 / std::sqrt(kPhases));
-  EXPECT_NEAR(shorts.mean, 2.5e-3, kStandardErrors * 0.6e-3 / std::sqrt(kPhases));
+  EXPECT_NEAR(arcs.mean, 8.7e-3, kTransferStandardErrors * 2.4e-3 / std::sqrt(kPhases));
+  EXPECT_NEAR(shorts.mean, 2.5e-3, kTransferStandardErrors * 0.6e-3 / std::sqrt(kPhases));
   // The standard error of a standard deviation, sd / sqrt(2 n), doubled
   // for the log-normal's heavier tail.
-  EXPECT_NEAR(arcs.sd, 2.4e-3, kStandardErrors * 2 * 2.4e-3 / std::sqrt(2.0 * kPhases));
-  EXPECT_NEAR(shorts.sd, 0.6e-3, kStandardErrors * 2 * 0.6e-3 / std::sqrt(2.0 * kPhases));
+  EXPECT_NEAR(arcs.sd, 2.4e-3, kTransferStandardErrors * 2 * 2.4e-3 / std::sqrt(2.0 * kPhases));
+  EXPECT_NEAR(shorts.sd, 0.6e-3, kTransferStandardErrors * 2 * 0.6e-3 / std::sqrt(2.0 * kPhases));
 }
 
 TEST(RenewalTransfer, PhaseEndsAtItsDrawnInstantWhateverTheStepGrid) {
@@ -208,7 +208,7 @@ TEST(CoupledTransfer, AtTheOpenLoopOperatingPointDurationsMatchTheRenewalLaws) {
   const Statistics shorts = Of(simulation.truth.PhaseDurations_s(Phase::kShortCircuit));
   const auto tolerance = [](double value, double sd, std::size_t n) {
     return kCalibrationRelativeTolerance * value +
-           kStandardErrors * sd / std::sqrt(static_cast<double>(n));
+           kTransferStandardErrors * sd / std::sqrt(static_cast<double>(n));
   };
   EXPECT_NEAR(arcs.mean, 8.7e-3, tolerance(8.7e-3, 2.4e-3, arcs.n));
   EXPECT_NEAR(shorts.mean, 2.5e-3, tolerance(2.5e-3, 0.6e-3, shorts.n));

@@ -24,7 +24,7 @@ namespace {
 
 // A sample statistic is off by more than four standard errors once in
 // 16 000 runs by chance.
-constexpr double kStandardErrors = 4.0;
+constexpr double kSimulatorStandardErrors = 4.0;
 // The output equation holds to rounding in a noise-free, ideal-ADC log.
 constexpr double kOutputEquationTolerance_V = 1e-12;
 
@@ -144,14 +144,14 @@ TEST(ProcessSimulator, ReadBackByTheMetricsItsLogsHaveTheRequestedDurations) {
     ASSERT_GT(metrics.arcs, 150u) << "seed " << seed;
     const double n_arc = static_cast<double>(metrics.arcs);
     const double n_sc = static_cast<double>(metrics.short_circuits);
-    EXPECT_NEAR(metrics.t_arc_mean_ms, 8.7, kStandardErrors * 2.4 / std::sqrt(n_arc) + dt_ms)
+    EXPECT_NEAR(metrics.t_arc_mean_ms, 8.7, kSimulatorStandardErrors * 2.4 / std::sqrt(n_arc) + dt_ms)
         << "seed " << seed;
-    EXPECT_NEAR(metrics.t_sc_mean_ms, 2.5, kStandardErrors * 0.6 / std::sqrt(n_sc) + dt_ms)
+    EXPECT_NEAR(metrics.t_sc_mean_ms, 2.5, kSimulatorStandardErrors * 0.6 / std::sqrt(n_sc) + dt_ms)
         << "seed " << seed;
     // sd / sqrt(2 n), doubled for the log-normal's heavier tail.
-    EXPECT_NEAR(metrics.t_arc_sd_ms, 2.4, kStandardErrors * 2 * 2.4 / std::sqrt(2 * n_arc) + dt_ms)
+    EXPECT_NEAR(metrics.t_arc_sd_ms, 2.4, kSimulatorStandardErrors * 2 * 2.4 / std::sqrt(2 * n_arc) + dt_ms)
         << "seed " << seed;
-    EXPECT_NEAR(metrics.t_sc_sd_ms, 0.6, kStandardErrors * 2 * 0.6 / std::sqrt(2 * n_sc) + dt_ms)
+    EXPECT_NEAR(metrics.t_sc_sd_ms, 0.6, kSimulatorStandardErrors * 2 * 0.6 / std::sqrt(2 * n_sc) + dt_ms)
         << "seed " << seed;
     arc_sum_ms += metrics.t_arc_mean_ms * n_arc;
     sc_sum_ms += metrics.t_sc_mean_ms * n_sc;
@@ -159,8 +159,8 @@ TEST(ProcessSimulator, ReadBackByTheMetricsItsLogsHaveTheRequestedDurations) {
     shorts += n_sc;
   }
   // Pooled over the seeds, the sampling error is that of all their cycles.
-  EXPECT_NEAR(arc_sum_ms / arcs, 8.7, kStandardErrors * 2.4 / std::sqrt(arcs) + dt_ms);
-  EXPECT_NEAR(sc_sum_ms / shorts, 2.5, kStandardErrors * 0.6 / std::sqrt(shorts) + dt_ms);
+  EXPECT_NEAR(arc_sum_ms / arcs, 8.7, kSimulatorStandardErrors * 2.4 / std::sqrt(arcs) + dt_ms);
+  EXPECT_NEAR(sc_sum_ms / shorts, 2.5, kSimulatorStandardErrors * 0.6 / std::sqrt(shorts) + dt_ms);
 }
 
 TEST(ProcessSimulator, TheMetricsFindTheSwitchesTheTruthRecords) {

@@ -22,20 +22,21 @@
 #include "testing/parse_tool_options.h"
 #include "testing/scratch_dir.h"
 #include "gmaw_sim_cli.h"
+#include "testing/data_dir.h"
 
 namespace gmaw {
 namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kData = std::string(GMAW_SOURCE_DIR) + "/data/";
-const std::string kModel = kData + "model-paper.json";
+using testing::kData;
+const std::string kClosedLoopModel = kData + "model-paper.json";
 
-SimToolOptions Parse(std::vector<std::string> args) {
+SimToolOptions ParseClosedLoopSim(std::vector<std::string> args) {
   return testing::ParseToolOptions<SimToolOptions>("gmaw-sim", AddSimOptions, std::move(args));
 }
 
-int RunTool(const std::string& arguments) {
+int RunClosedLoopSim(const std::string& arguments) {
   return testing::RunShell("'" + testing::BinDir() + "/gmaw-sim' " + arguments +
                            " > /dev/null 2>&1");
 }
@@ -61,17 +62,17 @@ class ClosedLoopSimTool : public testing::ScratchDirTest {
 
 TEST_F(ClosedLoopSimTool, DesignAndEWAreTheTwoWaysToDriveTheSourceAndOnlyOneIsAllowed) {
   const std::string design = Path("design.json");
-  EXPECT_EQ(Parse({"--model", kModel, "--design", design, "-o", "x.csv"}).design_path, design);
-  EXPECT_THROW(Parse({"--model", kModel, "--design", design, "--e-w-V", "21.1", "-o", "x.csv"}),
+  EXPECT_EQ(ParseClosedLoopSim({"--model", kClosedLoopModel, "--design", design, "-o", "x.csv"}).design_path, design);
+  EXPECT_THROW(ParseClosedLoopSim({"--model", kClosedLoopModel, "--design", design, "--e-w-V", "21.1", "-o", "x.csv"}),
                CLI::ParseError);
-  EXPECT_THROW(Parse({"--model", kModel, "-o", "x.csv"}), CLI::ParseError);
-  EXPECT_THROW(Parse({"--model", kModel, "--design", Path("none.json"), "-o", "x.csv"}),
+  EXPECT_THROW(ParseClosedLoopSim({"--model", kClosedLoopModel, "-o", "x.csv"}), CLI::ParseError);
+  EXPECT_THROW(ParseClosedLoopSim({"--model", kClosedLoopModel, "--design", Path("none.json"), "-o", "x.csv"}),
                CLI::ParseError);
 }
 
 TEST_F(ClosedLoopSimTool, WritesTheClosedLoopLogAtTheRequestedRateWithItsRecord) {
   SimToolOptions options =
-      Parse({"--model", kModel, "--design", Path("design.json"), "--duration-s", "0.1",
+      ParseClosedLoopSim({"--model", kClosedLoopModel, "--design", Path("design.json"), "--duration-s", "0.1",
              "--rate-Hz", "50000", "--truth", Path("record.json"), "-o", Path("log.csv")});
   EXPECT_EQ(RunSim(options), kExitOk);
   const WeldLog log = ReadWeldLog(Path("log.csv"));
@@ -92,10 +93,10 @@ TEST_F(ClosedLoopSimTool, ALogAtHalfTheControlRateIsIdentifiedWithWhiteResiduals
   // 20 us interval, what the circuit integrated, so the circuit's own model
   // explains the logged current to the noise (with E_W point-sampled, every
   // one of the 20 lags of both phases fell outside the band).
-  ASSERT_EQ(RunTool("--model '" + kModel + "' --design '" + Path("design.json") +
+  ASSERT_EQ(RunClosedLoopSim("--model '" + kClosedLoopModel + "' --design '" + Path("design.json") +
                     "' --duration-s 0.5 --rate-Hz 50000 --seed 3 -o '" + Path("log.csv") + "'"),
             kExitOk);
-  const nlohmann::ordered_json paper_known = JsonDocument::Load(kModel).json()["known"];
+  const nlohmann::ordered_json paper_known = JsonDocument::Load(kClosedLoopModel).json()["known"];
   std::ostringstream known;
   known << std::setprecision(17) << "L_H=" << paper_known["L_H"].get<double>()
         << ",RL_ohm=" << paper_known["RL_ohm"].get<double>();
@@ -114,7 +115,7 @@ TEST_F(ClosedLoopSimTool, ADesignWithoutAUsableControllerIsBadInputNamingItsPath
   design["controller"].erase("sample_time_s");
   WriteFileAtomically(Path("bad.json"), DumpJson(design));
   SimToolOptions options =
-      Parse({"--model", kModel, "--design", Path("bad.json"), "-o", Path("log.csv")});
+      ParseClosedLoopSim({"--model", kClosedLoopModel, "--design", Path("bad.json"), "-o", Path("log.csv")});
   try {
     RunSim(options);
     FAIL() << "a design without a sample time was accepted";
@@ -123,22 +124,22 @@ TEST_F(ClosedLoopSimTool, ADesignWithoutAUsableControllerIsBadInputNamingItsPath
   }
   EXPECT_FALSE(std::filesystem::exists(Path("log.csv")));
   WriteFileAtomically(Path("gains.json"), ReadFile(kData + "gains-paper-5pct.json"));
-  EXPECT_EQ(RunTool("--model '" + kModel + "' --design '" + Path("gains.json") + "' -o '" +
+  EXPECT_EQ(RunClosedLoopSim("--model '" + kClosedLoopModel + "' --design '" + Path("gains.json") + "' -o '" +
                     Path("log.csv") + "'"),
             kExitBadInput);
 }
 
 TEST_F(ClosedLoopSimTool, ALogRateThatDoesNotDivideTheControlRateIsBadUsage) {
-  EXPECT_EQ(RunTool("--model '" + kModel + "' --design '" + Path("design.json") +
+  EXPECT_EQ(RunClosedLoopSim("--model '" + kClosedLoopModel + "' --design '" + Path("design.json") +
                     "' --duration-s 0.05 --rate-Hz 30000 -o '" + Path("log.csv") + "'"),
             kExitBadInput);
-  EXPECT_EQ(RunTool("--model '" + kModel + "' --design '" + Path("design.json") +
+  EXPECT_EQ(RunClosedLoopSim("--model '" + kClosedLoopModel + "' --design '" + Path("design.json") +
                     "' --duration-s 0.05 -o '" + Path("log.csv") + "'"),
             kExitOk);
 }
 
 TEST_F(ClosedLoopSimTool, RunsTheDesignAroundThePhysicalProcessWithItsRecord) {
-  ASSERT_EQ(RunTool("--process physical --design '" + Path("design.json") +
+  ASSERT_EQ(RunClosedLoopSim("--process physical --design '" + Path("design.json") +
                     "' --duration-s 0.05 --truth '" + Path("record.json") + "' -o '" +
                     Path("log.csv") + "'"),
             kExitOk);

@@ -33,16 +33,16 @@ const std::string kGolden = std::string(GMAW_SOURCE_DIR) + "/tests/golden/";
 const std::string kDesign = kGolden + "design-fixture-paper-5pct.json";
 const std::string kOtherDesign = kGolden + "design-fixture-paper-10pct.json";
 
-CodegenOptions Parse(std::vector<std::string> args) {
+CodegenOptions ParseCodegen(std::vector<std::string> args) {
   return testing::ParseToolOptions<CodegenOptions>("gmaw-codegen", AddCodegenOptions, std::move(args));
 }
 
 TEST(GmawCodegenParser, NeedsADesign) {
-  EXPECT_THROW(Parse({}), CLI::RequiredError);
+  EXPECT_THROW(ParseCodegen({}), CLI::RequiredError);
 }
 
 TEST(GmawCodegenParser, WritesIntoThisTreesFirmwareTemplateUnlessToldOtherwise) {
-  const CodegenOptions options = Parse({"--design", kDesign});
+  const CodegenOptions options = ParseCodegen({"--design", kDesign});
   EXPECT_EQ(fs::path(options.firmware_dir), fs::path(GMAW_SOURCE_DIR) / "firmware_template");
   EXPECT_FALSE(options.allow_miss);
   EXPECT_FALSE(options.check);
@@ -50,7 +50,7 @@ TEST(GmawCodegenParser, WritesIntoThisTreesFirmwareTemplateUnlessToldOtherwise) 
 
 TEST(GmawCodegenParser, ReadsTheFirmwareDirectoryAndTheFlags) {
   const CodegenOptions options =
-      Parse({"--design", kDesign, "--firmware", GMAW_SOURCE_DIR, "--allow-miss", "--check"});
+      ParseCodegen({"--design", kDesign, "--firmware", GMAW_SOURCE_DIR, "--allow-miss", "--check"});
   EXPECT_EQ(options.firmware_dir, GMAW_SOURCE_DIR);
   EXPECT_TRUE(options.allow_miss);
   EXPECT_TRUE(options.check);

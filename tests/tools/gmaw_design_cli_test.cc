@@ -9,23 +9,24 @@
 #include <vector>
 
 #include "testing/parse_tool_options.h"
+#include "testing/data_dir.h"
 
 namespace gmaw {
 namespace {
 
-const std::string kData = std::string(GMAW_SOURCE_DIR) + "/data/";
-const std::string kModel = kData + "model-paper.json";
+using testing::kData;
+const std::string kDesignModel = kData + "model-paper.json";
 const std::string kSpec = kData + "spec-paper.json";
 const std::string kGains = kData + "gains-paper-5pct.json";
 
-DesignToolOptions Parse(std::vector<std::string> args) {
+DesignToolOptions ParseDesign(std::vector<std::string> args) {
   return testing::ParseToolOptions<DesignToolOptions>("gmaw-design", AddDesignOptions, std::move(args));
 }
 
 TEST(GmawDesignCli, ReadsADesignsInputsAndOutputs) {
   const DesignToolOptions o =
-      Parse({"--model", kModel, "--spec", kSpec, "-o", "d.json", "--report", "r.html"});
-  EXPECT_EQ(o.command.model_path, kModel);
+      ParseDesign({"--model", kDesignModel, "--spec", kSpec, "-o", "d.json", "--report", "r.html"});
+  EXPECT_EQ(o.command.model_path, kDesignModel);
   EXPECT_EQ(o.command.spec_path, kSpec);
   EXPECT_EQ(o.command.output_path, "d.json");
   EXPECT_EQ(o.command.report_path, "r.html");
@@ -35,8 +36,8 @@ TEST(GmawDesignCli, ReadsADesignsInputsAndOutputs) {
 }
 
 TEST(GmawDesignCli, ReadsAnEvaluationWithItsJsonVerdict) {
-  const DesignToolOptions o = Parse(
-      {"--model", kModel, "--spec", kSpec, "--evaluate", kGains, "--json", "--allow-miss"});
+  const DesignToolOptions o = ParseDesign(
+      {"--model", kDesignModel, "--spec", kSpec, "--evaluate", kGains, "--json", "--allow-miss"});
   EXPECT_TRUE(o.command.evaluating());
   EXPECT_EQ(o.command.evaluate_path, kGains);
   EXPECT_TRUE(o.command.json);
@@ -44,25 +45,25 @@ TEST(GmawDesignCli, ReadsAnEvaluationWithItsJsonVerdict) {
 }
 
 TEST(GmawDesignCli, SkipsTheMonteCarloWhenAsked) {
-  EXPECT_FALSE(Parse({"--model", kModel, "--spec", kSpec, "-o", "d.json", "--no-robustness"})
+  EXPECT_FALSE(ParseDesign({"--model", kDesignModel, "--spec", kSpec, "-o", "d.json", "--no-robustness"})
                    .command.design.assess_robustness);
 }
 
 TEST(GmawDesignCli, RefusesMissingInputsAndFilesThatAreNotThere) {
-  EXPECT_THROW(Parse({"--model", kModel, "-o", "d.json"}), CLI::RequiredError);
-  EXPECT_THROW(Parse({"--model", kModel + ".absent", "--spec", kSpec, "-o", "d.json"}),
+  EXPECT_THROW(ParseDesign({"--model", kDesignModel, "-o", "d.json"}), CLI::RequiredError);
+  EXPECT_THROW(ParseDesign({"--model", kDesignModel + ".absent", "--spec", kSpec, "-o", "d.json"}),
                CLI::ValidationError);
 }
 
 TEST(GmawDesignCli, RefusesADesignAndAnEvaluationAtOnce) {
-  EXPECT_THROW(Parse({"--model", kModel, "--spec", kSpec, "-o", "d.json", "--evaluate", kGains}),
+  EXPECT_THROW(ParseDesign({"--model", kDesignModel, "--spec", kSpec, "-o", "d.json", "--evaluate", kGains}),
                CLI::ExcludesError);
-  EXPECT_THROW(Parse({"--model", kModel, "--spec", kSpec, "-o", "d.json", "--json"}),
+  EXPECT_THROW(ParseDesign({"--model", kDesignModel, "--spec", kSpec, "-o", "d.json", "--json"}),
                CLI::RequiresError);
 }
 
 TEST(GmawDesignCli, RefusesNeitherADesignNorAnEvaluationBeforeReadingAnything) {
-  const DesignToolOptions o = Parse({"--model", kModel, "--spec", kSpec});
+  const DesignToolOptions o = ParseDesign({"--model", kDesignModel, "--spec", kSpec});
   EXPECT_THROW(o.command.Validate(), InputError);
 }
 

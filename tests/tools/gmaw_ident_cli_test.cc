@@ -15,17 +15,17 @@
 namespace gmaw {
 namespace {
 
-const std::string kLog = std::string(GMAW_SOURCE_DIR) + "/data/openloop-paper.csv";
+const std::string kIdentCliLog = std::string(GMAW_SOURCE_DIR) + "/data/openloop-paper.csv";
 
-IdentToolOptions Parse(std::vector<std::string> args) {
+IdentToolOptions ParseIdent(std::vector<std::string> args) {
   return testing::ParseToolOptions<IdentToolOptions>("gmaw-ident", AddIdentOptions, std::move(args));
 }
 
 TEST(GmawIdentCli, WithOnlyTheRequiredOptionsTheFitIsThePapersCriterion) {
   const IdentToolOptions options =
-      Parse({kLog, "--known", "L_H=1.8e-4,RL_ohm=0.016", "-o", "m.json"});
+      ParseIdent({kIdentCliLog, "--known", "L_H=1.8e-4,RL_ohm=0.016", "-o", "m.json"});
   const IdentificationOptions defaults;
-  EXPECT_EQ(options.log_paths, std::vector<std::string>{kLog});
+  EXPECT_EQ(options.log_paths, std::vector<std::string>{kIdentCliLog});
   EXPECT_EQ(options.known, "L_H=1.8e-4,RL_ohm=0.016");
   EXPECT_EQ(options.output_path, "m.json");
   EXPECT_EQ(options.identification.outputs, FitOutputs::kCurrent);
@@ -39,13 +39,13 @@ TEST(GmawIdentCli, WithOnlyTheRequiredOptionsTheFitIsThePapersCriterion) {
 
 TEST(GmawIdentCli, TheIssuesCommandLineSetsEveryChoice) {
   const IdentToolOptions options =
-      Parse({kLog, kLog, "--known", "L_H=2e-4,RL_ohm=0.02", "-o", "m.json", "--validate", kLog,
+      ParseIdent({kIdentCliLog, kIdentCliLog, "--known", "L_H=2e-4,RL_ohm=0.02", "-o", "m.json", "--validate", kIdentCliLog,
              "--report", "r.html", "--global", "--loss", "huber", "--fit", "current+voltage",
              "--initial-current", "measured", "--quiet", "--threshold-V", "12.5",
              "--columns", "time=Time [s],ew=E,iw=I,uarc=U", "--units", "time=ms,iw=kA",
              "--max-iterations", "7"});
   EXPECT_EQ(options.log_paths.size(), 2u);
-  EXPECT_EQ(options.validate_paths, std::vector<std::string>{kLog});
+  EXPECT_EQ(options.validate_paths, std::vector<std::string>{kIdentCliLog});
   EXPECT_EQ(options.report_path, "r.html");
   EXPECT_TRUE(options.identification.global_search);
   EXPECT_EQ(options.identification.loss, ResidualLoss::kHuber);
@@ -59,12 +59,12 @@ TEST(GmawIdentCli, TheIssuesCommandLineSetsEveryChoice) {
 }
 
 TEST(GmawIdentCli, ALossOrCriterionItDoesNotKnowIsBadUsage) {
-  EXPECT_THROW(Parse({kLog, "--known", "L_H=1,RL_ohm=1", "-o", "m.json", "--loss", "cauchy"}),
+  EXPECT_THROW(ParseIdent({kIdentCliLog, "--known", "L_H=1,RL_ohm=1", "-o", "m.json", "--loss", "cauchy"}),
                CLI::ValidationError);
-  EXPECT_THROW(Parse({kLog, "--known", "L_H=1,RL_ohm=1", "-o", "m.json", "--fit", "voltage"}),
+  EXPECT_THROW(ParseIdent({kIdentCliLog, "--known", "L_H=1,RL_ohm=1", "-o", "m.json", "--fit", "voltage"}),
                CLI::ValidationError);
-  EXPECT_THROW(Parse({kLog, "-o", "m.json"}), CLI::RequiredError) << "--known is required";
-  EXPECT_THROW(Parse({"no-such-log.csv", "--known", "L_H=1,RL_ohm=1", "-o", "m.json"}),
+  EXPECT_THROW(ParseIdent({kIdentCliLog, "-o", "m.json"}), CLI::RequiredError) << "--known is required";
+  EXPECT_THROW(ParseIdent({"no-such-log.csv", "--known", "L_H=1,RL_ohm=1", "-o", "m.json"}),
                CLI::ValidationError);
 }
 

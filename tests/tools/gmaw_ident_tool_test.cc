@@ -26,7 +26,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kLog = std::string(GMAW_SOURCE_DIR) + "/data/openloop-paper.csv";
+const std::string kIdentToolLog = std::string(GMAW_SOURCE_DIR) + "/data/openloop-paper.csv";
 const std::string kKnown = "--known L_H=1.8e-4,RL_ohm=0.016";
 
 struct Outcome {
@@ -56,7 +56,7 @@ class GmawIdentTool : public testing::ScratchDirTest {
 };
 
 TEST_F(GmawIdentTool, IdentifiesThePapersLogAndWritesAModelTheOtherToolsRead) {
-  const Outcome outcome = Run("'" + kLog + "' " + kKnown + " -o '" + Path("m.json") + "'");
+  const Outcome outcome = Run("'" + kIdentToolLog + "' " + kKnown + " -o '" + Path("m.json") + "'");
   ASSERT_EQ(outcome.status, 0) << outcome.output;
   const CircuitModel model = ReadCircuitModel(Path("m.json"));
   // data/openloop-paper.csv was simulated from data/model-paper.json.
@@ -65,7 +65,7 @@ TEST_F(GmawIdentTool, IdentifiesThePapersLogAndWritesAModelTheOtherToolsRead) {
   EXPECT_NEAR(model.short_circuit.R1_ohm / 0.010, 1.0, 0.05);
   const JsonDocument document = JsonDocument::Load(Path("m.json"));
   const JsonNode root = document.root();
-  EXPECT_EQ(root.At("sources").At(std::size_t{0}).At("sha256").String(), Sha256OfFile(kLog));
+  EXPECT_EQ(root.At("sources").At(std::size_t{0}).At("sha256").String(), Sha256OfFile(kIdentToolLog));
   EXPECT_TRUE(root.At("short_circuit").Has("ci95"));
   EXPECT_TRUE(root.At("arc").At("fit").Has("mse_current_A2"));
   // The summary names the paper's MSE beside ours.
@@ -81,14 +81,14 @@ TEST_F(GmawIdentTool, TheSameLogsGiveByteIdenticalModels) {
 }
 
 TEST_F(GmawIdentTool, QuietPrintsNothingOnSuccess) {
-  const Outcome outcome = Run("'" + kLog + "' " + kKnown + " -o '" + Path("m.json") + "' --quiet");
+  const Outcome outcome = Run("'" + kIdentToolLog + "' " + kKnown + " -o '" + Path("m.json") + "' --quiet");
   EXPECT_EQ(outcome.status, 0);
   EXPECT_EQ(outcome.output, "");
 }
 
 TEST_F(GmawIdentTool, ValidationAndReportAreWrittenBesideTheModel) {
   const std::string other = SimulatedLog("other.csv", 0.5);
-  const Outcome outcome = Run("'" + kLog + "' " + kKnown + " -o '" + Path("m.json") +
+  const Outcome outcome = Run("'" + kIdentToolLog + "' " + kKnown + " -o '" + Path("m.json") +
                               "' --validate '" + other + "' --report '" + Path("r.html") + "'");
   ASSERT_EQ(outcome.status, 0) << outcome.output;
   const JsonDocument document = JsonDocument::Load(Path("m.json"));
@@ -136,7 +136,7 @@ TEST_F(GmawIdentTool, TooFewShortCircuitsIsAResultNotToBeUsed) {
 
 TEST_F(GmawIdentTool, NoConvergenceIsAResultNotToBeUsedWithCeresOwnMessage) {
   const Outcome outcome =
-      Run("'" + kLog + "' " + kKnown + " -o '" + Path("m.json") + "' --max-iterations 1");
+      Run("'" + kIdentToolLog + "' " + kKnown + " -o '" + Path("m.json") + "' --max-iterations 1");
   EXPECT_EQ(outcome.status, 3) << outcome.output;
   EXPECT_THAT(outcome.output, HasSubstr("Maximum number of iterations reached"));
 }
@@ -144,7 +144,7 @@ TEST_F(GmawIdentTool, NoConvergenceIsAResultNotToBeUsedWithCeresOwnMessage) {
 TEST_F(GmawIdentTool, NonPhysicalOrMissingKnownValuesAreBadInput) {
   for (const char* known : {"L_H=1.8e-4,RL_ohm=-0.016", "L_H=1.8e-4", "L_H=x,RL_ohm=0.016"}) {
     const Outcome outcome =
-        Run("'" + kLog + "' --known " + known + " -o '" + Path("m.json") + "'");
+        Run("'" + kIdentToolLog + "' --known " + known + " -o '" + Path("m.json") + "'");
     EXPECT_EQ(outcome.status, 2) << known << ": " << outcome.output;
     EXPECT_THAT(outcome.output, HasSubstr("--known")) << known;
   }
@@ -153,7 +153,7 @@ TEST_F(GmawIdentTool, NonPhysicalOrMissingKnownValuesAreBadInput) {
 TEST_F(GmawIdentTool, AFailedRunLeavesThePreviousModelAsItWas) {
   WriteFileAtomically(Path("m.json"), "previous model\n");
   WriteFileAtomically(Path("r.html"), "previous report\n");
-  const Outcome outcome = Run("'" + kLog + "' " + kKnown + " -o '" + Path("m.json") +
+  const Outcome outcome = Run("'" + kIdentToolLog + "' " + kKnown + " -o '" + Path("m.json") +
                               "' --report '" + Path("r.html") + "' --max-iterations 1");
   EXPECT_EQ(outcome.status, 3);
   EXPECT_EQ(ReadFile(Path("m.json")), "previous model\n");
@@ -162,7 +162,7 @@ TEST_F(GmawIdentTool, AFailedRunLeavesThePreviousModelAsItWas) {
 
 TEST_F(GmawIdentTool, RefusesAnOutputThatIsOneOfItsLogsUnderAnyName) {
   const std::string log = Path("log.csv");
-  WriteFileAtomically(log, ReadFile(kLog));
+  WriteFileAtomically(log, ReadFile(kIdentToolLog));
   std::filesystem::create_hard_link(log, Path("same-log.csv"));
   for (const std::string& output : {log, Path("same-log.csv")}) {
     for (const std::string& option : {"-o '" + output + "'",
@@ -172,7 +172,7 @@ TEST_F(GmawIdentTool, RefusesAnOutputThatIsOneOfItsLogsUnderAnyName) {
       EXPECT_THAT(outcome.output, HasSubstr("also an input")) << outcome.output;
     }
   }
-  EXPECT_EQ(ReadFile(log), ReadFile(kLog));
+  EXPECT_EQ(ReadFile(log), ReadFile(kIdentToolLog));
   EXPECT_FALSE(std::filesystem::exists(Path("m.json")));
 }
 
@@ -218,12 +218,12 @@ TEST_F(GmawIdentTool, AnExportInAnotherDialectGivesTheSameModel) {
 
 TEST_F(GmawIdentTool, LInMillihenriesTypedAsHenriesIsExit3WithoutAModelUnlessAccepted) {
   const std::string known = "--known L_H=0.18,RL_ohm=0.016";
-  const Outcome refused = Run("'" + kLog + "' " + known + " -o '" + Path("m.json") + "'");
+  const Outcome refused = Run("'" + kIdentToolLog + "' " + known + " -o '" + Path("m.json") + "'");
   EXPECT_EQ(refused.status, 3) << refused.output;
   EXPECT_THAT(refused.output, HasSubstr("mH typed as H"));
   EXPECT_FALSE(std::filesystem::exists(Path("m.json")));
   const Outcome accepted =
-      Run("'" + kLog + "' " + known + " -o '" + Path("m.json") + "' --accept-poor-fit");
+      Run("'" + kIdentToolLog + "' " + known + " -o '" + Path("m.json") + "' --accept-poor-fit");
   ASSERT_EQ(accepted.status, 0) << accepted.output;
   const std::string model = ReadFile(Path("m.json"));
   EXPECT_THAT(model, HasSubstr("\"usable\": false"));
@@ -260,7 +260,7 @@ TEST_F(GmawIdentTool, AMonitorsExportWithTheRateAndTheSourceVoltageGivenGivesThe
 }
 
 TEST_F(GmawIdentTool, UnitsThatContradictTheHeaderAreBadInput) {
-  const Outcome outcome = Run("'" + kLog + "' " + kKnown + " -o '" + Path("m.json") +
+  const Outcome outcome = Run("'" + kIdentToolLog + "' " + kKnown + " -o '" + Path("m.json") +
                               "' --units time=ms");
   EXPECT_EQ(outcome.status, 2);
   EXPECT_THAT(outcome.output, HasSubstr("'t_s' is in s by its name, but --units time=ms"));

@@ -29,7 +29,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-MetricsToolOptions Parse(std::vector<std::string> args) {
+MetricsToolOptions ParseMetrics(std::vector<std::string> args) {
   return testing::ParseToolOptions<MetricsToolOptions>("gmaw-metrics", AddMetricsOptions, std::move(args));
 }
 
@@ -65,7 +65,7 @@ int RunBuiltTool(const std::string& arguments, std::string* err = nullptr) {
 const std::string kSampleLog = std::string(GMAW_SOURCE_DIR) + "/data/openloop-paper.csv";
 
 TEST(GmawMetricsCli, DefaultsToThePapersThresholdAndTheTable) {
-  const MetricsToolOptions options = Parse({kSampleLog, kSampleLog});
+  const MetricsToolOptions options = ParseMetrics({kSampleLog, kSampleLog});
   EXPECT_EQ(options.log_paths, (std::vector<std::string>{kSampleLog, kSampleLog}));
   EXPECT_FALSE(options.json);
   EXPECT_EQ(options.segmentation.threshold_V, 14.4);
@@ -73,7 +73,7 @@ TEST(GmawMetricsCli, DefaultsToThePapersThresholdAndTheTable) {
 
 TEST(GmawMetricsCli, TakesJsonThresholdColumnsAndUnits) {
   const MetricsToolOptions options =
-      Parse({kSampleLog, "--json", "--threshold-V", "12.5", "--columns",
+      ParseMetrics({kSampleLog, "--json", "--threshold-V", "12.5", "--columns",
              "time=Time [s],uarc=Voltage [V],iw=Current [A]", "--units", "iw=kA"});
   EXPECT_TRUE(options.json);
   EXPECT_EQ(options.segmentation.threshold_V, 12.5);
@@ -82,22 +82,22 @@ TEST(GmawMetricsCli, TakesJsonThresholdColumnsAndUnits) {
 }
 
 TEST(GmawMetricsCli, RefusesANegativeThresholdAndNoLog) {
-  EXPECT_THROW(Parse({kSampleLog, "--threshold-V", "-1"}), CLI::ValidationError);
-  EXPECT_THROW(Parse({}), CLI::RequiredError);
-  EXPECT_THROW(Parse({"absent.csv"}), CLI::ValidationError);
+  EXPECT_THROW(ParseMetrics({kSampleLog, "--threshold-V", "-1"}), CLI::ValidationError);
+  EXPECT_THROW(ParseMetrics({}), CLI::RequiredError);
+  EXPECT_THROW(ParseMetrics({"absent.csv"}), CLI::ValidationError);
 }
 
 TEST(GmawMetricsCli, RefusesAThresholdThatIsNotAFiniteVoltageInItsRangeSayingTheRange) {
   for (const char* bad : {"nan", "NaN", "inf", "-inf", "0", "-14.4", "1e3", "14.4V"}) {
     try {
-      Parse({kSampleLog, "--threshold-V", bad});
+      ParseMetrics({kSampleLog, "--threshold-V", bad});
       ADD_FAILURE() << bad << " was taken";
     } catch (const CLI::ValidationError& error) {
       EXPECT_THAT(error.what(), HasSubstr("--threshold-V")) << bad;
       EXPECT_THAT(error.what(), HasSubstr("(0, 100] V")) << bad;
     }
   }
-  EXPECT_EQ(Parse({kSampleLog, "--threshold-V", "100"}).segmentation.threshold_V, 100.0);
+  EXPECT_EQ(ParseMetrics({kSampleLog, "--threshold-V", "100"}).segmentation.threshold_V, 100.0);
 }
 
 TEST_F(GmawMetricsRun, WarnsOfGapsOnStderrAndInTheJson) {

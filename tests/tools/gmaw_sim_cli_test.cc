@@ -21,11 +21,11 @@
 namespace gmaw {
 namespace {
 
-const std::string kModel = std::string(GMAW_SOURCE_DIR) + "/data/model-paper.json";
+const std::string kSimModel = std::string(GMAW_SOURCE_DIR) + "/data/model-paper.json";
 const std::string kPhysical = std::string(GMAW_SOURCE_DIR) + "/data/physical-default.json";
 
 // Parses `args` (after the program name) into fresh options.
-SimToolOptions Parse(std::vector<std::string> args) {
+SimToolOptions ParseSim(std::vector<std::string> args) {
   return testing::ParseToolOptions<SimToolOptions>("gmaw-sim", AddSimOptions, std::move(args));
 }
 
@@ -34,15 +34,15 @@ class GmawSimRun : public testing::ScratchDirTest {
   GmawSimRun() : ScratchDirTest("gmaw-sim-cli") {}
 };
 
-int RunTool(const std::string& arguments) {
+int RunSimTool(const std::string& arguments) {
   return testing::RunShell("'" + testing::BinDir() + "/gmaw-sim' " + arguments +
                            " > /dev/null 2>&1");
 }
 
 TEST(GmawSimCli, WithOnlyTheRequiredOptionsEverythingElseIsTheLibrarysDefault) {
-  const SimToolOptions options = Parse({"--model", kModel, "--e-w-V", "21.1", "-o", "x.csv"});
+  const SimToolOptions options = ParseSim({"--model", kSimModel, "--e-w-V", "21.1", "-o", "x.csv"});
   const ProcessSimulationOptions defaults;
-  EXPECT_EQ(options.model_path, kModel);
+  EXPECT_EQ(options.model_path, kSimModel);
   EXPECT_EQ(options.output_path, "x.csv");
   EXPECT_TRUE(options.truth_path.empty());
   EXPECT_EQ(options.simulation.duration_s, defaults.duration_s);
@@ -56,7 +56,7 @@ TEST(GmawSimCli, WithOnlyTheRequiredOptionsEverythingElseIsTheLibrarysDefault) {
 
 TEST(GmawSimCli, TheInterfacesCommandLineSetsEachOption) {
   const SimToolOptions options =
-      Parse({"--model", kModel, "--e-w-V", "23.5", "--duration-s", "0.5", "--rate-Hz", "100000",
+      ParseSim({"--model", kSimModel, "--e-w-V", "23.5", "--duration-s", "0.5", "--rate-Hz", "100000",
              "--seed", "18446744073709551615", "--truth", "t.json", "-o", "log.csv"});
   EXPECT_EQ(options.simulation.excitation.e_w_V, 23.5);
   EXPECT_EQ(options.simulation.duration_s, 0.5);
@@ -66,8 +66,8 @@ TEST(GmawSimCli, TheInterfacesCommandLineSetsEachOption) {
 }
 
 TEST(GmawSimCli, TransferNoiseAdcAndExcitationAreOptions) {
-  const SimToolOptions options = Parse(
-      {"--model", kModel, "--e-w-V", "21.1", "-o", "x.csv", "--transfer", "coupled",
+  const SimToolOptions options = ParseSim(
+      {"--model", kSimModel, "--e-w-V", "21.1", "-o", "x.csv", "--transfer", "coupled",
        "--current-noise-A", "0", "--voltage-noise-V", "0.5", "--adc-bits", "16",
        "--current-full-scale-A", "512", "--excitation", "multisine", "--amplitude-V", "1.5",
        "--band-low-Hz", "50", "--band-high-Hz", "2000", "--lines", "12",
@@ -88,30 +88,30 @@ TEST(GmawSimCli, TransferNoiseAdcAndExcitationAreOptions) {
 }
 
 TEST(GmawSimCli, RefusesAMissingModelOrOutputAndUnknownNames) {
-  EXPECT_THROW(Parse({"--e-w-V", "21.1", "-o", "x.csv"}), CLI::ParseError);
-  EXPECT_THROW(Parse({"--model", kModel, "--e-w-V", "21.1"}), CLI::ParseError);
-  EXPECT_THROW(Parse({"--model", kModel, "-o", "x.csv"}), CLI::ParseError);
-  EXPECT_THROW(Parse({"--model", kModel, "--e-w-V", "21.1", "-o", "x", "--transfer", "spray"}),
+  EXPECT_THROW(ParseSim({"--e-w-V", "21.1", "-o", "x.csv"}), CLI::ParseError);
+  EXPECT_THROW(ParseSim({"--model", kSimModel, "--e-w-V", "21.1"}), CLI::ParseError);
+  EXPECT_THROW(ParseSim({"--model", kSimModel, "-o", "x.csv"}), CLI::ParseError);
+  EXPECT_THROW(ParseSim({"--model", kSimModel, "--e-w-V", "21.1", "-o", "x", "--transfer", "spray"}),
                CLI::ParseError);
-  EXPECT_THROW(Parse({"--model", kModel, "--e-w-V", "21.1", "-o", "x", "--excitation", "chirp"}),
+  EXPECT_THROW(ParseSim({"--model", kSimModel, "--e-w-V", "21.1", "-o", "x", "--excitation", "chirp"}),
                CLI::ParseError);
 }
 
 TEST(GmawSimCli, ThePhysicalProcessTakesItsOwnParametersAndNoModel) {
   const SimToolOptions options =
-      Parse({"--process", "physical", "--physical", kPhysical, "--e-w-V", "21.1", "-o", "x.csv"});
+      ParseSim({"--process", "physical", "--physical", kPhysical, "--e-w-V", "21.1", "-o", "x.csv"});
   EXPECT_EQ(options.process, "physical");
   EXPECT_EQ(options.physical_path, kPhysical);
-  EXPECT_NO_THROW(Parse({"--process", "physical", "--e-w-V", "21.1", "-o", "x.csv"}));
-  EXPECT_THROW(Parse({"--process", "physical", "--model", kModel, "--e-w-V", "21.1", "-o", "x"}),
+  EXPECT_NO_THROW(ParseSim({"--process", "physical", "--e-w-V", "21.1", "-o", "x.csv"}));
+  EXPECT_THROW(ParseSim({"--process", "physical", "--model", kSimModel, "--e-w-V", "21.1", "-o", "x"}),
                CLI::ParseError);
-  EXPECT_THROW(Parse({"--model", kModel, "--physical", kPhysical, "--e-w-V", "21.1", "-o", "x"}),
+  EXPECT_THROW(ParseSim({"--model", kSimModel, "--physical", kPhysical, "--e-w-V", "21.1", "-o", "x"}),
                CLI::ParseError);
-  EXPECT_THROW(Parse({"--process", "arc", "--e-w-V", "21.1", "-o", "x"}), CLI::ParseError);
+  EXPECT_THROW(ParseSim({"--process", "arc", "--e-w-V", "21.1", "-o", "x"}), CLI::ParseError);
 }
 
 TEST_F(GmawSimRun, ThePhysicalProcessRunsInOpenLoopAndIsBadInputWhenItsFileIs) {
-  EXPECT_EQ(RunTool("--process physical --physical '" + kPhysical +
+  EXPECT_EQ(RunSimTool("--process physical --physical '" + kPhysical +
                     "' --e-w-V 21.1 --duration-s 0.05 --truth '" + Path("t.json") + "' -o '" +
                     Path("log.csv") + "'"),
             kExitOk);
@@ -120,14 +120,14 @@ TEST_F(GmawSimRun, ThePhysicalProcessRunsInOpenLoopAndIsBadInputWhenItsFileIs) {
   EXPECT_NO_THROW(JsonDocument::Load(Path("t.json")).root().RequireSchema(
       "gmaw-physical-truth/1"));
   WriteFileAtomically(Path("bad.json"), R"({"schema": "gmaw-physical/1", "wire": {"ctwd_m": 1}})");
-  EXPECT_EQ(RunTool("--process physical --physical '" + Path("bad.json") +
+  EXPECT_EQ(RunSimTool("--process physical --physical '" + Path("bad.json") +
                     "' --e-w-V 21.1 -o '" + Path("other.csv") + "'"),
             kExitBadInput);
   EXPECT_FALSE(std::filesystem::exists(Path("other.csv")));
 }
 
 TEST_F(GmawSimRun, RunSimWritesTheLogAndTheTruth) {
-  SimToolOptions options = Parse({"--model", kModel, "--e-w-V", "21.1", "--duration-s", "0.1",
+  SimToolOptions options = ParseSim({"--model", kSimModel, "--e-w-V", "21.1", "--duration-s", "0.1",
                                   "--truth", Path("t.json"), "-o", Path("log.csv")});
   EXPECT_EQ(RunSim(options), kExitOk);
   const WeldLog log = ReadWeldLog(Path("log.csv"));
@@ -138,7 +138,7 @@ TEST_F(GmawSimRun, RunSimWritesTheLogAndTheTruth) {
 
 TEST_F(GmawSimRun, OptionsTheSimulatorCannotUseAreBadInput) {
   // An excitation that would drive E_W below zero.
-  SimToolOptions options = Parse({"--model", kModel, "--e-w-V", "1", "--excitation", "prbs",
+  SimToolOptions options = ParseSim({"--model", kSimModel, "--e-w-V", "1", "--excitation", "prbs",
                                   "--amplitude-V", "3", "-o", Path("log.csv")});
   EXPECT_THROW(RunSim(options), InputError);
   EXPECT_FALSE(std::filesystem::exists(Path("log.csv")));
@@ -146,21 +146,21 @@ TEST_F(GmawSimRun, OptionsTheSimulatorCannotUseAreBadInput) {
 
 TEST_F(GmawSimRun, AFailingRunLeavesThePreviousOutputsAsTheyWere) {
   WriteFileAtomically(Path("log.csv"), "previous\n");
-  SimToolOptions options = Parse({"--model", kModel, "--e-w-V", "21.1", "--duration-s", "0.1",
+  SimToolOptions options = ParseSim({"--model", kSimModel, "--e-w-V", "21.1", "--duration-s", "0.1",
                                   "--truth", Path("missing/t.json"), "-o", Path("log.csv")});
   EXPECT_THROW(RunSim(options), InputError);
   EXPECT_EQ(ReadFile(Path("log.csv")), "previous\n");
 }
 
 TEST_F(GmawSimRun, TheToolsExitStatusesAreThoseOfInterfacesMd) {
-  EXPECT_EQ(RunTool("--help"), kExitOk);
-  EXPECT_EQ(RunTool("--version"), kExitOk);
-  EXPECT_EQ(RunTool("--model '" + kModel + "' --e-w-V 21.1 --duration-s 0.05 -o '" +
+  EXPECT_EQ(RunSimTool("--help"), kExitOk);
+  EXPECT_EQ(RunSimTool("--version"), kExitOk);
+  EXPECT_EQ(RunSimTool("--model '" + kSimModel + "' --e-w-V 21.1 --duration-s 0.05 -o '" +
                     Path("log.csv") + "'"),
             kExitOk);
-  EXPECT_EQ(RunTool("--e-w-V 21.1 -o '" + Path("log.csv") + "'"), kExitBadInput);
+  EXPECT_EQ(RunSimTool("--e-w-V 21.1 -o '" + Path("log.csv") + "'"), kExitBadInput);
   WriteFileAtomically(Path("bad-model.json"), R"({"schema": "gmaw-model/1", "known": {}})");
-  EXPECT_EQ(RunTool("--model '" + Path("bad-model.json") + "' --e-w-V 21.1 -o '" +
+  EXPECT_EQ(RunSimTool("--model '" + Path("bad-model.json") + "' --e-w-V 21.1 -o '" +
                     Path("other.csv") + "'"),
             kExitBadInput);
   EXPECT_FALSE(std::filesystem::exists(Path("other.csv")));

@@ -65,6 +65,7 @@
 //   max_short_circuit_s          [0, 1] s
 //   trip_current_A               [0, 10000] A
 
+#include <limits>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -84,6 +85,9 @@ struct ControlSpecRanges {
   double arc_settling_time_max_s = 50e-3;
   double settling_band_min = 0.001;
   double settling_band_max = 0.5;
+  double overshoot_max_max = 10;    // 1000 %
+  double rise_time_max_min_s = 1e-7;
+  double rise_time_max_max_s = 0.05;
   double short_circuit_ramp_min_A_per_s = 1e3;
   double ramp_max_A_per_s = 1e6;  // |alpha|
   double floor_current_max_A = 1000;
@@ -102,6 +106,10 @@ struct PhaseSpec {
   double settling_time_s = 0;  // of the closed loop's step response
   double settling_band = 0.05; // relative band of that settling time
   double ramp_A_per_s = 0;     // alpha of the reference I_o + alpha t
+  // Optional bounds on the same step response (NaN: not asked): its
+  // overshoot (max y - y_final) / y_final and its 10-90 % rise time.
+  double overshoot_max = std::numeric_limits<double>::quiet_NaN();
+  double rise_time_max_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct SwitchingSpec {

@@ -51,6 +51,7 @@
 #include "gmaw/design/pid_design.h"
 #include "gmaw/design/pid_gains.h"
 #include "gmaw/design/robustness.h"
+#include "gmaw/design/time_response.h"
 #include "gmaw/model/circuit_model.h"
 
 namespace gmaw {
@@ -89,7 +90,13 @@ struct PhaseDesign {
   bool retuned_in_z_plane = false;
   LoopAnalysis continuous_loop;  // the chosen gains in s
   LoopAnalysis discrete_loop;    // and as the firmware runs them
-  // The discrete loop settles within the spec's time.
+  // The discrete loop's step response (time_response.h), and whether it
+  // keeps within the spec's overshoot_max and rise_time_max_s (true when
+  // neither is asked).
+  StepCharacteristics step;
+  bool meets_step = true;
+  // The discrete loop settles within the spec's time, and its step keeps
+  // within the bounds asked.
   bool meets_spec = false;
   // spec t_s - discrete settling time (negative: late; -infinity: never).
   double settling_margin_s = 0;

@@ -35,19 +35,6 @@ Figure ClosedLoopTraceFigure(const ControllerDesign& design, double start_s = -1
 // Throws std::invalid_argument if the design carries no robustness result.
 Figure RobustnessHistogramFigure(const ControllerDesign& design);
 
-// The step response's characteristics, from the unit step response of a
-// closed loop:
-//   rise time     from 10 % to 90 % of the final value
-//   overshoot     (max y - y_final) / y_final, 0 when y never passes it
-//   settling      the last instant |y - y_final| > band y_final (0 if never)
-// y_final is the loop's static gain (1 with integral action).
-struct StepCharacteristics {
-  double rise_time_s = 0;      // +infinity: never reaches 90 %
-  double overshoot = 0;        // fraction
-  double settling_time_s = 0;  // within the band; +infinity: not within the response
-};
-StepCharacteristics CharacteristicsOf(const TimeResponse& step, double band);
-
 // The tracking error i_ref - i at the end of a ramp of `duration_s` (the
 // phase's length in the weld, not the infinite-time alpha/Kv).
 double RampErrorAtEnd_A(const TransferFunction& closed_loop, double slope_A_per_s,

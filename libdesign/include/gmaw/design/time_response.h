@@ -42,6 +42,19 @@ TimeResponse StepResponse(const TransferFunction& closed_loop,
 TimeResponse RampResponse(const TransferFunction& closed_loop, double slope,
                           double duration_s, int points = 400);
 
+// The step response's characteristics, from the unit step response of a
+// closed loop:
+//   rise time     from 10 % to 90 % of the final value
+//   overshoot     (max y - y_final) / y_final, 0 when y never passes it
+//   settling      the last instant |y - y_final| > band y_final (0 if never)
+// y_final is the loop's static gain (1 with integral action).
+struct StepCharacteristics {
+  double rise_time_s = 0;      // +infinity: never reaches 90 %
+  double overshoot = 0;        // fraction
+  double settling_time_s = 0;  // within the band; +infinity: not within the response
+};
+StepCharacteristics CharacteristicsOf(const TimeResponse& step, double band);
+
 struct SettlingOptions {
   double band = 0.05;
   // The band is band x scale around the final value; 0 takes the final
