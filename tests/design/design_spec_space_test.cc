@@ -3,7 +3,8 @@
 // refused as input, never throw anything else and never take long; every
 // control rate from 10 to 200 kHz is verified; an arc that re-ignites at
 // or below its floor current does not crash the closed loop; a missed
-// phase onset is a miss.
+// phase onset is a miss. Three suites (the random specs, the control
+// rates, the edges), so that ctest runs the long sweeps side by side.
 
 #include <cmath>
 #include <exception>
@@ -123,7 +124,7 @@ TEST(DesignSpecSpace, EveryRandomSpecDesignsOrIsRefusedInBoundedTime) {
   EXPECT_GE(designed, kRandomSpecs / 2) << "most of the draws lie inside the ranges";
 }
 
-TEST(DesignSpecSpace, EveryControlRateFrom10To200kHzIsVerified) {
+TEST(DesignControlRates, EveryControlRateFrom10To200kHzIsVerified) {
   for (const double rate : kControlRates_Hz) {
     ControlSpec spec = ReadControlSpec(kData + "spec-paper.json");
     spec.control_rate_Hz = rate;
@@ -138,7 +139,7 @@ TEST(DesignSpecSpace, EveryControlRateFrom10To200kHzIsVerified) {
   }
 }
 
-TEST(DesignSpecSpace, AShortCircuitTooFastForTheRateSaysTheFastestSettlingItAllows) {
+TEST(DesignControlRates, AShortCircuitTooFastForTheRateSaysTheFastestSettlingItAllows) {
   ControlSpec spec = ReadControlSpec(kData + "spec-paper.json");
   spec.control_rate_Hz = 20e3;  // 125 us is two and a half periods
   ControllerDesignOptions options = QuickDesign();
@@ -151,7 +152,7 @@ TEST(DesignSpecSpace, AShortCircuitTooFastForTheRateSaysTheFastestSettlingItAllo
       << design.message;
 }
 
-TEST(DesignSpecSpace, TheLogRateDividesTheControlRateAndIsAtLeastTheOneWanted) {
+TEST(DesignControlRates, TheLogRateDividesTheControlRateAndIsAtLeastTheOneWanted) {
   EXPECT_EQ(ClosedLoopLogRate_Hz(100e3, 50e3), 50e3);
   EXPECT_EQ(ClosedLoopLogRate_Hz(200e3, 50e3), 50e3);
   EXPECT_EQ(ClosedLoopLogRate_Hz(120e3, 50e3), 60e3);
@@ -159,7 +160,7 @@ TEST(DesignSpecSpace, TheLogRateDividesTheControlRateAndIsAtLeastTheOneWanted) {
   EXPECT_EQ(ClosedLoopLogRate_Hz(10e3, 50e3), 10e3);
 }
 
-TEST(DesignSpecSpace, AnArcFloorAtOrAboveTheReignitionCurrentIsAMissNotACrash) {
+TEST(DesignSpecEdges, AnArcFloorAtOrAboveTheReignitionCurrentIsAMissNotACrash) {
   for (const double floor_A : {250.0, 300.0}) {
     ControlSpec spec = ReadControlSpec(kData + "spec-paper.json");
     spec.floor_current_A = floor_A;  // the run re-ignites at 250 A
@@ -172,7 +173,7 @@ TEST(DesignSpecSpace, AnArcFloorAtOrAboveTheReignitionCurrentIsAMissNotACrash) {
   }
 }
 
-TEST(DesignSpecSpace, AMissedShortCircuitOnsetInTheMonteCarloIsAMissThatSaysWhatToChange) {
+TEST(DesignSpecEdges, AMissedShortCircuitOnsetInTheMonteCarloIsAMissThatSaysWhatToChange) {
   ControlSpec spec = ReadControlSpec(kData + "spec-paper.json");
   // Half the ramp: a process whose arc voltage is 30 % below the model's
   // lets the arc's PID cut E_W before the gradient gets there.
