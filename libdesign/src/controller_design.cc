@@ -167,6 +167,43 @@ ControllerDesign DesignController(const CircuitModel& model,
   design.short_circuit = DesignPhase(model, Phase::kShortCircuit, spec, options);
   design.arc = DesignPhase(model, Phase::kArc, spec, options);
   Finish(&design, options);
+  if (design.meets_spec || !design.noise_free_closed_loop) return design;
+  // The phases that meet the spec in the discrete loop but settle too late
+  // in the switched loop, designed again for a shorter settling time.
+  ControlSpec target = spec;
+  ControllerDesign last = design;
+  for (int retune = 0; retune < kSwitchedLoopRetunes; ++retune) {
+    ControllerDesign candidate = last;
+    bool retuned = false;
+    for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+      const ClosedLoopPhaseResult& clean = last.noise_free_closed_loop->results.phase(p);
+      const PhaseSpec& asked = spec.phase(p);
+      if (!last.phase(p).meets_spec || SettlesAfterEverySwitch(clean, asked) ||
+          clean.phases == 0 || clean.settled != clean.phases ||
+          !std::isfinite(clean.settling_time_max_s)) {
+        continue;
+      }
+      PhaseSpec& shorter = p == Phase::kShortCircuit ? target.short_circuit : target.arc;
+      shorter.settling_time_s -=
+          clean.settling_time_max_s - asked.settling_time_s + spec.sample_time_s();
+      if (!(shorter.settling_time_s > 2 * spec.sample_time_s())) continue;
+      const PhaseDesign searched = DesignPhase(model, p, target, options);
+      PhaseDesign judged = EvaluatePhase(model, p, spec, searched.gains, options);
+      judged.method = searched.method + ", for " + FormatMicroseconds(shorter.settling_time_s) +
+                      " (the switched loop's detection latency)";
+      judged.continuous_design = searched.continuous_design;
+      judged.z_plane_design = searched.z_plane_design;
+      judged.retuned_in_z_plane = searched.retuned_in_z_plane;
+      judged.message = std::string(PhaseName(p)) + " (" + judged.method +
+                       judged.message.substr(judged.message.find("):"));
+      (p == Phase::kShortCircuit ? candidate.short_circuit : candidate.arc) = judged;
+      retuned = true;
+    }
+    if (!retuned) break;
+    Finish(&candidate, options);
+    if (candidate.meets_spec) return candidate;
+    last = std::move(candidate);
+  }
   return design;
 }
 

@@ -188,6 +188,29 @@ TEST(ControllerDesign, JudgesTheStepsOvershootAndRiseWhenTheSpecBoundsThem) {
   EXPECT_THAT(slow.message, HasSubstr("step rise (10-90 %)"));
 }
 
+TEST(ControllerDesign, RetunesAPhaseThatSettlesLateOnlyInTheSwitchedLoop) {
+  // At 45 kHz the short circuit's first design settles in the discrete
+  // loop within 125 us but, counted from the true switch with the
+  // detector's latency, 0.8 us late in the switched loop: it is designed
+  // again for a shorter time and judged against the 125 us asked.
+  ControlSpec spec = PaperSpec();
+  spec.control_rate_Hz = 45000;
+  ControllerDesignOptions options;
+  options.assess_robustness = false;
+  const PhaseDesign first = DesignPhase(PaperModel(), Phase::kShortCircuit, spec, options);
+  ASSERT_TRUE(first.meets_spec) << first.message;
+  const ControllerDesign d = DesignController(PaperModel(), spec, options);
+  EXPECT_TRUE(d.meets_spec) << d.message;
+  EXPECT_THAT(d.short_circuit.method, HasSubstr("detection latency"));
+  EXPECT_NE(d.short_circuit.gains.Kp, first.gains.Kp);
+  EXPECT_EQ(d.short_circuit.discrete_loop.spec.settling_time_s, spec.short_circuit.settling_time_s);
+  ASSERT_TRUE(d.noise_free_closed_loop);
+  EXPECT_LE(d.noise_free_closed_loop->results.short_circuit.settling_time_max_s,
+            spec.short_circuit.settling_time_s);
+  // The arc met the spec the first time: its design is the first one.
+  EXPECT_EQ(d.arc.gains.Kp, DesignPhase(PaperModel(), Phase::kArc, spec, options).gains.Kp);
+}
+
 TEST(ControllerDesign, JudgesThePapersShortCircuitGainsUnstableWithoutThrowing) {
   const SwitchedPidGains paper = ReadGainsFile(GMAW_SOURCE_DIR "/data/gains-paper-5pct.json");
   const PhaseDesign d =

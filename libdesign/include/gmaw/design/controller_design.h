@@ -25,6 +25,15 @@
 // phase against its target, settling after switches, time at the E_W
 // limits, peak current), once as specified and once without noise, and
 // the Monte Carlo robustness (robustness.h).
+// The switched loop settles later than the discrete loop's step from the
+// onset state: its time runs from the true switch, and the phase detector
+// enters the new phase some samples after it (the gradient filter's
+// latency, more of the settling time at a low control rate). When a phase
+// meets the spec in the discrete loop and misses it only in the switched
+// loop, it is designed again for a settling time shorter by the excess
+// (and one sample), judged against the spec as asked, up to
+// kSwitchedLoopRetunes times; the retuned design is taken only if it then
+// meets the whole spec (the method says so), else the first is returned.
 //
 // meets_spec: both phases settle in time in the discrete loop, and in the
 // switched closed loop each phase's dI/dt is within `didt_tolerance` of
@@ -127,6 +136,8 @@ struct ControllerDesign {
   }
   SwitchedPidGains gains() const { return {short_circuit.gains, arc.gains}; }
 };
+
+inline constexpr int kSwitchedLoopRetunes = 2;
 
 // Throws std::invalid_argument for an invalid model, spec or options.
 ControllerDesign DesignController(const CircuitModel& model,
