@@ -16,6 +16,8 @@ function(gmaw_add_test_suites target)
   cmake_parse_arguments(SUITES "" "SUFFIX;TIMEOUT;ENVIRONMENT;FIXTURES_REQUIRED"
                         "EXCLUDE;ONLY;LABELS" ${ARGN})
   set(stem "${CMAKE_CURRENT_BINARY_DIR}/${target}${SUITES_SUFFIX}")
+  # One listing per executable, however many registrations read it.
+  set(listing "${CMAKE_CURRENT_BINARY_DIR}/${target}_suites.cmake")
   # The properties, as ctest will read them (each value bracket-quoted).
   set(properties "WORKING_DIRECTORY [==[${CMAKE_CURRENT_BINARY_DIR}]==]")
   foreach(property LABELS TIMEOUT ENVIRONMENT FIXTURES_REQUIRED)
@@ -23,21 +25,25 @@ function(gmaw_add_test_suites target)
       string(APPEND properties " ${property} [==[${SUITES_${property}}]==]")
     endif()
   endforeach()
-  add_custom_command(TARGET ${target} POST_BUILD
-    COMMAND ${CMAKE_COMMAND}
-            -D "EXECUTABLE=$<TARGET_FILE:${target}>"
-            -D "OUTPUT=${stem}_suites.cmake"
-            -P "${PROJECT_SOURCE_DIR}/cmake/GmawListTestSuites.cmake"
-    BYPRODUCTS "${stem}_suites.cmake"
-    VERBATIM)
+  get_target_property(listed ${target} GMAW_TEST_SUITES_LISTED)
+  if(NOT listed)
+    add_custom_command(TARGET ${target} POST_BUILD
+      COMMAND ${CMAKE_COMMAND}
+              -D "EXECUTABLE=$<TARGET_FILE:${target}>"
+              -D "OUTPUT=${listing}"
+              -P "${PROJECT_SOURCE_DIR}/cmake/GmawListTestSuites.cmake"
+      BYPRODUCTS "${listing}"
+      VERBATIM)
+    set_target_properties(${target} PROPERTIES GMAW_TEST_SUITES_LISTED TRUE)
+  endif()
   # What ctest reads: the suites listed at the last link, each selected by
   # EXCLUDE and ONLY and registered with its properties; before the first
   # build, a test that says the executable is not built, not none.
   file(GENERATE OUTPUT "${stem}_include.cmake" CONTENT
 "cmake_policy(PUSH)
 cmake_policy(SET CMP0057 NEW)
-if(EXISTS [==[${stem}_suites.cmake]==])
-  include([==[${stem}_suites.cmake]==])
+if(EXISTS [==[${listing}]==])
+  include([==[${listing}]==])
   set(gmaw_exclude [==[${SUITES_EXCLUDE}]==])
   set(gmaw_only [==[${SUITES_ONLY}]==])
   foreach(gmaw_suite IN LISTS gmaw_test_suites)

@@ -269,23 +269,24 @@ ControlSpec ReadControlSpec(const std::string& path) {
   return ReadControlSpec(document.root());
 }
 
+nlohmann::ordered_json PhaseSpecToJson(const PhaseSpec& p) {
+  nlohmann::ordered_json json;
+  json["settling_time_s"] = p.settling_time_s;
+  json["settling_band"] = p.settling_band;
+  json["ramp_A_per_s"] = p.ramp_A_per_s;
+  if (std::isfinite(p.overshoot_max)) json["overshoot_max"] = p.overshoot_max;
+  if (std::isfinite(p.rise_time_max_s)) json["rise_time_max_s"] = p.rise_time_max_s;
+  return json;
+}
+
 nlohmann::ordered_json ControlSpecToJson(const ControlSpec& spec) {
-  const auto phase = [](const PhaseSpec& p) {
-    nlohmann::ordered_json json;
-    json["settling_time_s"] = p.settling_time_s;
-    json["settling_band"] = p.settling_band;
-    json["ramp_A_per_s"] = p.ramp_A_per_s;
-    if (std::isfinite(p.overshoot_max)) json["overshoot_max"] = p.overshoot_max;
-    if (std::isfinite(p.rise_time_max_s)) json["rise_time_max_s"] = p.rise_time_max_s;
-    return json;
-  };
   nlohmann::ordered_json json;
   json["schema"] = "gmaw-spec/1";
   json["control_rate_Hz"] = spec.control_rate_Hz;
   json["computation_delay_samples"] = spec.computation_delay_samples;
   json["e_w_limits_V"] = {spec.e_w_min_V, spec.e_w_max_V};
-  json["short_circuit"] = phase(spec.short_circuit);
-  json["arc"] = phase(spec.arc);
+  json["short_circuit"] = PhaseSpecToJson(spec.short_circuit);
+  json["arc"] = PhaseSpecToJson(spec.arc);
   json["arc"]["floor_current_A"] = spec.floor_current_A;
   auto& switching = json["switching"];
   switching["u_arc_threshold_V"] = spec.switching.u_arc_threshold_V;

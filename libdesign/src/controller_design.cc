@@ -170,7 +170,7 @@ ControllerDesign DesignController(const CircuitModel& model,
   if (design.meets_spec || !design.noise_free_closed_loop) return design;
   // The phases that meet the spec in the discrete loop but settle too late
   // in the switched loop, designed again for a shorter settling time.
-  ControlSpec target = spec;
+  double target_s[2] = {spec.short_circuit.settling_time_s, spec.arc.settling_time_s};
   ControllerDesign last = design;
   for (int retune = 0; retune < kSwitchedLoopRetunes; ++retune) {
     ControllerDesign candidate = last;
@@ -183,20 +183,11 @@ ControllerDesign DesignController(const CircuitModel& model,
           !std::isfinite(clean.settling_time_max_s)) {
         continue;
       }
-      PhaseSpec& shorter = p == Phase::kShortCircuit ? target.short_circuit : target.arc;
-      shorter.settling_time_s -=
-          clean.settling_time_max_s - asked.settling_time_s + spec.sample_time_s();
-      if (!(shorter.settling_time_s > 2 * spec.sample_time_s())) continue;
-      const PhaseDesign searched = DesignPhase(model, p, target, options);
-      PhaseDesign judged = EvaluatePhase(model, p, spec, searched.gains, options);
-      judged.method = searched.method + ", for " + FormatMicroseconds(shorter.settling_time_s) +
-                      " (the switched loop's detection latency)";
-      judged.continuous_design = searched.continuous_design;
-      judged.z_plane_design = searched.z_plane_design;
-      judged.retuned_in_z_plane = searched.retuned_in_z_plane;
-      judged.message = std::string(PhaseName(p)) + " (" + judged.method +
-                       judged.message.substr(judged.message.find("):"));
-      (p == Phase::kShortCircuit ? candidate.short_circuit : candidate.arc) = judged;
+      double& target = target_s[p == Phase::kShortCircuit ? 0 : 1];
+      target -= clean.settling_time_max_s - asked.settling_time_s + spec.sample_time_s();
+      if (!(target > 2 * spec.sample_time_s())) continue;
+      (p == Phase::kShortCircuit ? candidate.short_circuit : candidate.arc) =
+          DesignPhaseForSettling(model, p, spec, target, options);
       retuned = true;
     }
     if (!retuned) break;

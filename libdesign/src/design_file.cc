@@ -152,15 +152,7 @@ Json PhaseDesignToJson(const PhaseDesign& d,
   j["retuned_in_z_plane"] = d.retuned_in_z_plane;
   if (d.continuous_design) j["search"]["continuous"] = SearchToJson(*d.continuous_design);
   if (d.z_plane_design) j["search"]["z_plane"] = SearchToJson(*d.z_plane_design);
-  j["spec"]["settling_time_s"] = d.discrete_loop.spec.settling_time_s;
-  j["spec"]["settling_band"] = d.discrete_loop.spec.settling_band;
-  j["spec"]["ramp_A_per_s"] = d.discrete_loop.spec.ramp_A_per_s;
-  if (std::isfinite(d.discrete_loop.spec.overshoot_max)) {
-    j["spec"]["overshoot_max"] = d.discrete_loop.spec.overshoot_max;
-  }
-  if (std::isfinite(d.discrete_loop.spec.rise_time_max_s)) {
-    j["spec"]["rise_time_max_s"] = d.discrete_loop.spec.rise_time_max_s;
-  }
+  j["spec"] = PhaseSpecToJson(d.discrete_loop.spec);
   j["continuous"] = LoopAnalysisToJson(d.continuous_loop);
   j["discrete"] = LoopAnalysisToJson(d.discrete_loop);
   auto& c = j["discrete"]["coefficients"];

@@ -22,6 +22,16 @@ constexpr double kRounding = 1e-9;
 // overshoot and rise (as the report draws it).
 constexpr double kStepWindow = 4.0;
 
+// A bound not asked (NaN) is met; an overshoot that cannot be measured
+// (NaN: no positive final value) meets none asked.
+bool MeetsOvershoot(const StepCharacteristics& step, const PhaseSpec& spec) {
+  return !std::isfinite(spec.overshoot_max) || step.overshoot <= spec.overshoot_max + kRounding;
+}
+bool MeetsRise(const StepCharacteristics& step, const PhaseSpec& spec) {
+  return !std::isfinite(spec.rise_time_max_s) ||
+         step.rise_time_s <= spec.rise_time_max_s + kRounding;
+}
+
 void Judge(PhaseDesign* d) {
   const PhaseSpec& spec = d->discrete_loop.spec;
   d->step = d->discrete_loop.stable
@@ -30,13 +40,7 @@ void Judge(PhaseDesign* d) {
                                     spec.settling_band)
                 : StepCharacteristics{std::numeric_limits<double>::infinity(), kNaN,
                                       std::numeric_limits<double>::infinity()};
-  // A bound not asked (NaN) is met; an overshoot that cannot be measured
-  // (NaN: no positive final value) meets none asked.
-  const bool overshoot_ok = !std::isfinite(spec.overshoot_max) ||
-                            d->step.overshoot <= spec.overshoot_max + kRounding;
-  const bool rise_ok = !std::isfinite(spec.rise_time_max_s) ||
-                       d->step.rise_time_s <= spec.rise_time_max_s + kRounding;
-  d->meets_step = overshoot_ok && rise_ok;
+  d->meets_step = MeetsOvershoot(d->step, spec) && MeetsRise(d->step, spec);
   d->meets_spec = d->discrete_loop.meets_settling && d->meets_step;
   d->settling_margin_s =
       spec.settling_time_s - std::max(d->discrete_loop.settling_time_from_response_s,
@@ -69,14 +73,14 @@ std::string Summary(const PhaseDesign& d) {
   if (std::isfinite(z.spec.overshoot_max)) {
     out << "; step overshoot " << 100 * d.step.overshoot << " % against at most "
         << 100 * z.spec.overshoot_max << " %"
-        << (d.step.overshoot <= z.spec.overshoot_max + kRounding ? "" : " (misses: a slower "
+        << (MeetsOvershoot(d.step, z.spec) ? "" : " (misses: a slower "
             "settling time asked, or a larger settling band, leaves the search room for "
             "less overshoot)");
   }
   if (std::isfinite(z.spec.rise_time_max_s)) {
     out << "; step rise (10-90 %) " << FormatMicroseconds(d.step.rise_time_s)
         << " against at most " << FormatMicroseconds(z.spec.rise_time_max_s)
-        << (d.step.rise_time_s <= z.spec.rise_time_max_s + kRounding ? "" : " (misses: a "
+        << (MeetsRise(d.step, z.spec) ? "" : " (misses: a "
             "shorter settling time asked makes the search choose a faster loop)");
   }
   if (!d.meets_spec && std::isfinite(d.fastest_settling_time_s)) {
@@ -194,6 +198,23 @@ PhaseDesign DesignPhase(const CircuitModel& model, Phase phase,
       d.fastest_settling_time_s = std::numeric_limits<double>::quiet_NaN();
     }
   }
+  d.message = Summary(d);
+  return d;
+}
+
+PhaseDesign DesignPhaseForSettling(const CircuitModel& model, Phase phase,
+                                   const ControlSpec& spec, double target_settling_time_s,
+                                   const ControllerDesignOptions& options) {
+  ControlSpec target = spec;
+  (phase == Phase::kShortCircuit ? target.short_circuit : target.arc).settling_time_s =
+      target_settling_time_s;
+  const PhaseDesign searched = DesignPhase(model, phase, target, options);
+  PhaseDesign d = EvaluatePhase(model, phase, spec, searched.gains, options);
+  d.method = searched.method + ", for " + FormatMicroseconds(target_settling_time_s) +
+             " (the switched loop's detection latency)";
+  d.continuous_design = searched.continuous_design;
+  d.z_plane_design = searched.z_plane_design;
+  d.retuned_in_z_plane = searched.retuned_in_z_plane;
   d.message = Summary(d);
   return d;
 }

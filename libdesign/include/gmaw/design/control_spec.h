@@ -156,6 +156,8 @@ ControlSpec ReadControlSpec(const std::string& path);
 // The spec as a gmaw-spec/1 document, every key written out (defaults
 // included), so that design.json records exactly what was designed for.
 nlohmann::ordered_json ControlSpecToJson(const ControlSpec& spec);
+// One phase's part of it (the optional bounds only when asked).
+nlohmann::ordered_json PhaseSpecToJson(const PhaseSpec& phase);
 
 // A spec.json to start from (--example-spec): the paper's targets, every
 // key explained in its description.

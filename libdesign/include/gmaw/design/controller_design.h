@@ -155,5 +155,11 @@ PhaseDesign DesignPhase(const CircuitModel& model, Phase phase,
 PhaseDesign EvaluatePhase(const CircuitModel& model, Phase phase,
                           const ControlSpec& spec, const PidGains& gains,
                           const ControllerDesignOptions& options = {});
+// The phase designed for `target_settling_time_s` instead of the spec's
+// (a retune for the switched loop) and judged against `spec` as asked;
+// its method names the target.
+PhaseDesign DesignPhaseForSettling(const CircuitModel& model, Phase phase,
+                                   const ControlSpec& spec, double target_settling_time_s,
+                                   const ControllerDesignOptions& options = {});
 
 }  // namespace gmaw
