@@ -77,7 +77,7 @@ void BM_ReadWeldLog(benchmark::State& state) {
   const auto bytes = static_cast<std::int64_t>(std::filesystem::file_size(LogPath()));
   for (auto _ : state) {
     gmaw::WeldLog log = gmaw::ReadWeldLog(LogPath());
-    benchmark::DoNotOptimize(log.time_s.data());
+    benchmark::DoNotOptimize(log.i_w_A.data());
   }
   state.SetBytesProcessed(state.iterations() * bytes);
 }
@@ -87,7 +87,7 @@ void BM_ParseWeldLogInMemory(benchmark::State& state) {
   const std::string text = gmaw::ReadFile(LogPath());
   for (auto _ : state) {
     gmaw::WeldLog log = gmaw::ParseWeldLog(text, LogPath());
-    benchmark::DoNotOptimize(log.time_s.data());
+    benchmark::DoNotOptimize(log.i_w_A.data());
   }
   state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(text.size()));
 }

@@ -148,7 +148,7 @@ class TruePhaseRecorder {
     const double slope = PhaseRampSlope_A_per_s(samples_, whole);
     if (std::isfinite(slope)) tally->true_slopes_A_per_s.push_back(slope);
     const std::size_t ramp_end = std::min(ramp_end_, n);
-    const std::vector<double>& i = samples_.i_w_A;
+    const SampleColumn& i = samples_.i_w_A;
     const std::size_t settled = SettledAt(
         [&](std::size_t j) { return i[j]; }, ramp_end, alpha_A_per_s);
     if (settled < ramp_end) tally->settling_s.push_back(samples_.time_s[settled] - start_s_);
@@ -311,7 +311,7 @@ void SimulateClosedLoop(WeldPlant& plant, const ControllerConfig& config,
                   {"control_rate_Hz", std::to_string(config.control_rate_Hz)},
                   {"computation_delay_samples", std::to_string(delay)}};
   log.metadata.insert(log.metadata.end(), options.metadata.begin(), options.metadata.end());
-  log.time_s.resize(log_n);
+  log.time_s.clear();
   log.e_w_V.resize(log_n);
   log.i_w_A.resize(log_n);
   log.u_arc_V.resize(log_n);
@@ -401,9 +401,9 @@ void SimulateClosedLoop(WeldPlant& plant, const ControllerConfig& config,
     // the source applied over the log interval that begins there (the
     // plant's input, which a point sample of a faster loop's E_W is not).
     if (until_log == 0) {
-      log.time_s[log_index] = t_k;
-      log.i_w_A[log_index] = sample.i_w_A;
-      log.u_arc_V[log_index] = sample.u_arc_V;
+      log.time_s.push_back(t_k);
+      log.i_w_A.Set(log_index, sample.i_w_A);
+      log.u_arc_V.Set(log_index, sample.u_arc_V);
       ++log_index;
       until_log = decimation;
     }
@@ -411,7 +411,7 @@ void SimulateClosedLoop(WeldPlant& plant, const ControllerConfig& config,
     e_w_interval_sum_V += e_w;
     ++e_w_interval_steps;
     if (until_log == 0 || k + 1 == n) {
-      log.e_w_V[log_index - 1] = e_w_interval_sum_V / static_cast<double>(e_w_interval_steps);
+      log.e_w_V.Set(log_index - 1, e_w_interval_sum_V / static_cast<double>(e_w_interval_steps));
       e_w_interval_sum_V = 0;
       e_w_interval_steps = 0;
     }
@@ -599,7 +599,7 @@ ClosedLoopSimulation SimulateClosedLoopToFiles(const std::string& model_path,
   with_sources.metadata.emplace_back("model_sha256", Sha256OfFile(model_path));
   with_sources.metadata.emplace_back("design_sha256", design.sha256());
   ClosedLoopSimulation simulation = SimulateClosedLoop(model, controller, with_sources);
-  outputs.Stage(log_path, FormatWeldLog(simulation.log));
+  StageWeldLog(outputs, log_path, simulation.log);
   if (!record_path.empty()) {
     outputs.Stage(record_path,
                   DumpJson(ClosedLoopRecordToJson(model, controller, with_sources, simulation)));
@@ -637,7 +637,7 @@ ClosedLoopSimulation SimulatePhysicalClosedLoopToFiles(const std::string& physic
                           with_sources.initial_current_A);
   ClosedLoopSimulation simulation;
   SimulateClosedLoop(plant, controller, with_sources, &simulation);
-  outputs.Stage(log_path, FormatWeldLog(simulation.log));
+  StageWeldLog(outputs, log_path, simulation.log);
   if (!record_path.empty()) {
     nlohmann::ordered_json record =
         ClosedLoopRecordToJson(CircuitModel{}, controller, with_sources, simulation);

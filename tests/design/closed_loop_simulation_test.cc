@@ -5,6 +5,7 @@
 // the limits, determinism; and that a controller that tracks the ramps
 // gives the ramps' slopes.
 
+#include "testing/stored_sample.h"
 #include "gmaw/design/closed_loop_simulation.h"
 
 #include <algorithm>
@@ -126,11 +127,15 @@ TEST_F(ClosedLoopTest, ALogSlowerThanTheLoopHoldsTheMeanEWOfEachInterval) {
       const std::size_t end = std::min(first + decimation, full.size());
       double sum_V = 0;
       for (std::size_t k = first; k < end; ++k) sum_V += full.e_w_V[k];
-      ASSERT_EQ(slow.time_s[j], full.time_s[first]) << "sample " << j;
+      ASSERT_NEAR(slow.time_s[j], full.time_s[first],
+                  TimeColumn::kTimeResolution * full.sample_time_s)
+          << "sample " << j;
       ASSERT_EQ(slow.i_w_A[j], full.i_w_A[first]) << "sample " << j;
       ASSERT_EQ(slow.u_arc_V[j], full.u_arc_V[first]) << "sample " << j;
-      // The same sum in the same order: equal to the last bit.
-      ASSERT_EQ(slow.e_w_V[j], sum_V / static_cast<double>(end - first))
+      // The mean of what the loop applied; each of the log's values is
+      // rounded to float32, the mean once more.
+      const double mean_V = sum_V / static_cast<double>(end - first);
+      ASSERT_NEAR(slow.e_w_V[j], mean_V, 2 * testing::kStoredRelativeRounding * std::abs(mean_V))
           << "decimation " << decimation << ", sample " << j;
       differs_from_point_sample += slow.e_w_V[j] != full.e_w_V[first];
     }

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <algorithm>
+#include <limits>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -29,7 +30,7 @@ inline const char* kFuzzLogName = "fuzz.csv";
 inline std::string CheckReadLog(const WeldLog& log) {
   const std::size_t n = log.size();
   if (n < 2) return "a log of fewer than two samples was returned";
-  for (const std::vector<double>* column : {&log.e_w_V, &log.i_w_A, &log.u_arc_V}) {
+  for (const SampleColumn* column : {&log.e_w_V, &log.i_w_A, &log.u_arc_V}) {
     if (!column->empty() && column->size() != n) return "columns of different lengths";
     for (double value : *column) {
       if (!std::isfinite(value)) return "a value that is not finite was returned";
@@ -53,10 +54,23 @@ inline std::string CheckReadLog(const WeldLog& log) {
   return "";
 }
 
+// Times as the writer keeps them: within TimeColumn::kTimeResolution of
+// the shorter step beside each.
+inline bool SameTimes(const TimeColumn& a, const TimeColumn& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    double step_s = std::numeric_limits<double>::infinity();
+    if (k + 1 < a.size()) step_s = a[k + 1] - a[k];
+    if (k > 0) step_s = std::min(step_s, a[k] - a[k - 1]);
+    if (!(std::abs(a[k] - b[k]) <= TimeColumn::kTimeResolution * step_s)) return false;
+  }
+  return true;
+}
+
 inline std::string CheckRoundTrip(WeldLog log) {
   log.metadata.clear();  // free text, which the writer may rightly refuse
   const WeldLog again = ParseWeldLog(FormatWeldLog(log), kFuzzLogName);
-  if (again.time_s != log.time_s || again.e_w_V != log.e_w_V || again.i_w_A != log.i_w_A ||
+  if (!SameTimes(again.time_s, log.time_s) || again.e_w_V != log.e_w_V || again.i_w_A != log.i_w_A ||
       again.u_arc_V != log.u_arc_V) {
     return "the log does not read back to the same numbers";
   }

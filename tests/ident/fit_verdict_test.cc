@@ -79,7 +79,7 @@ TEST(FitVerdict, LInMillihenriesTypedAsHenriesIsRefusedAndNamed) {
 
 TEST(FitVerdict, AnInvertedCurrentIsRefusedNamedAndItsResidualCorrelationStaysACorrelation) {
   WeldLog log = Log();
-  for (double& i : log.i_w_A) i = -i;
+  log.i_w_A.Apply([](double i) { return -i; });
   const ModelIdentification id = FitLogs({log});
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   EXPECT_FALSE(id.verdict.usable);
@@ -92,7 +92,7 @@ TEST(FitVerdict, AnInvertedCurrentIsRefusedNamedAndItsResidualCorrelationStaysAC
 
 TEST(FitVerdict, AnInvertedSourceVoltageIsRefusedAndNamed) {
   WeldLog log = Log();
-  for (double& e : log.e_w_V) e = -e;
+  log.e_w_V.Apply([](double e) { return -e; });
   const ModelIdentification id = FitLogs({log});
   ASSERT_TRUE(id.IsUsable()) << id.UnusableReason();
   EXPECT_FALSE(id.verdict.usable);
@@ -117,7 +117,7 @@ TEST(FitVerdict, SwappedOrInvertedVoltageChannelsAreNamedBeforeAnyFit) {
     EXPECT_THAT(error.what(), HasSubstr("are the current and u_arc swapped"));
   }
   WeldLog inverted = Log();
-  for (double& u : inverted.u_arc_V) u = -u;
+  inverted.u_arc_V.Apply([](double u) { return -u; });
   try {
     FitLogs({inverted});
     ADD_FAILURE() << "a log with an inverted joint voltage was identified";
@@ -128,7 +128,7 @@ TEST(FitVerdict, SwappedOrInvertedVoltageChannelsAreNamedBeforeAnyFit) {
 
 TEST(FitVerdict, TimeInMillisecondsReadAsSecondsIsRefusedAndNamed) {
   WeldLog log = Log();
-  for (double& t : log.time_s) t *= 1e3;
+  log.time_s.Apply([](double t) { return t * 1e3; });
   log.sample_time_s *= 1e3;
   log.rate_Hz /= 1e3;
   const ModelIdentification id = FitLogs({log});
@@ -228,7 +228,7 @@ class FitVerdictRun : public gmaw::testing::ScratchDirTest {
 
 TEST_F(FitVerdictRun, AnUnusableFitWritesNoModelUnlessAcceptedAndThenRecordsItsVerdict) {
   WeldLog log = Log();
-  for (double& i : log.i_w_A) i = -i;
+  log.i_w_A.Apply([](double i) { return -i; });
   const std::string log_path = Path("inverted.csv");
   WriteWeldLog(log_path, log);
   IdentificationRequest request;

@@ -35,9 +35,7 @@ double RelativeError(const ParameterEstimate& e, double truth) {
 // ball or a transducer's glitch, which least squares chases.
 WeldLog WithSpikes(WeldLog log) {
   Random random(77);
-  for (double& i : log.i_w_A) {
-    if (random.Uniform() < 0.02) i += 150.0;
-  }
+  log.i_w_A.Apply([&](double i) { return random.Uniform() < 0.02 ? i + 150.0 : i; });
   return log;
 }
 

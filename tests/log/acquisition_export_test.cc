@@ -154,8 +154,9 @@ TEST(AcquisitionExport, RecognisesEachSignalsUsualNamesWithTheirUnits) {
     const std::string text = std::string(c.header) + "\n10,0.2,0.03\n20,0.2,0.03\n";
     const WeldLog log = ParseWeldLog(text, "weld.csv");
     EXPECT_DOUBLE_EQ(log.time_s[1], 20 * c.time_s) << c.header;
-    EXPECT_DOUBLE_EQ(log.i_w_A[0], 0.2 * c.current_A) << c.header;
-    EXPECT_DOUBLE_EQ(log.u_arc_V[0], 0.03 * c.voltage_V) << c.header;
+    // The signals are kept in float32 (sample_column.h).
+    EXPECT_FLOAT_EQ(log.i_w_A[0], 0.2 * c.current_A) << c.header;
+    EXPECT_FLOAT_EQ(log.u_arc_V[0], 0.03 * c.voltage_V) << c.header;
   }
   const WeldLog ew = ParseWeldLog("Time [s],Source Voltage [V],I [A],U [V]\n0,21,1,2\n1,22,1,2\n",
                                   "weld.csv");

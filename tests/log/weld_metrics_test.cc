@@ -22,9 +22,10 @@ namespace {
 using ::testing::HasSubstr;
 
 constexpr double kDt_s = 20e-6;  // 50 kHz
-// Least squares and means over exact samples: only the rounding of a few
-// thousand sums of doubles, relative to the value (or to 1 near zero).
-constexpr double kRelativeRoundoff = 1e-9;
+// Least squares and means over exact samples, as the log keeps them: each
+// rounded to float32 (2^-24 of itself), relative to the value (or to 1
+// near zero); the sums of doubles add far less.
+constexpr double kRelativeRoundoff = 0x1p-23;
 
 void ExpectClose(double actual, double expected) {
   EXPECT_NEAR(actual, expected, kRelativeRoundoff * std::max(1.0, std::abs(expected)));
@@ -272,7 +273,7 @@ const WeldMetricsWarning* WarningOf(const WeldMetrics& m, const std::string& kin
 }
 
 WeldLog ClippedAt(WeldLog log, double full_scale_A) {
-  for (double& i : log.i_w_A) i = std::min(i, full_scale_A);
+  log.i_w_A.Apply([&](double i) { return std::min(i, full_scale_A); });
   return ReadBack(log);
 }
 
@@ -313,7 +314,7 @@ TEST(WeldMetrics, RefusesALogWhosePeaksAreMostlyTheAdcsFullScale) {
 
 TEST(WeldMetrics, RefusesACurrentChannelWiredBackwards) {
   WeldLog negated = NoisyWeld(13).log;
-  for (double& i : negated.i_w_A) i = -i;
+  negated.i_w_A.Apply([](double i) { return -i; });
   const WeldMetrics m = ComputeWeldMetrics(ReadBack(negated));
   const WeldMetricsWarning* warning = WarningOf(m, "current_inverted");
   ASSERT_NE(warning, nullptr);
@@ -324,7 +325,7 @@ TEST(WeldMetrics, RefusesACurrentChannelWiredBackwards) {
   // Reversed around an offset, the current stays positive but falls while
   // the joint voltage is low.
   WeldLog mirrored = NoisyWeld(13).log;
-  for (double& i : mirrored.i_w_A) i = 450.0 - i;
+  mirrored.i_w_A.Apply([](double i) { return 450.0 - i; });
   const WeldMetrics mirrored_m = ComputeWeldMetrics(ReadBack(mirrored));
   ASSERT_NE(WarningOf(mirrored_m, "current_inverted"), nullptr);
   EXPECT_THAT(WarningOf(mirrored_m, "current_inverted")->message,

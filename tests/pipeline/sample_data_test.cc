@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/stored_sample.h"
 #include "gmaw/log/weld_metrics.h"
 #include <unistd.h>
 
@@ -51,7 +52,7 @@ TEST(SampleData, TheOpenLoopLogIsThePapersTwoSecondsAt50kHzAt21Volts) {
   // The rate is measured from differences of decimal times: rounding.
   constexpr double kMeasuredRateTolerance = 1e-9;
   EXPECT_NEAR(log.rate_Hz, 50000.0, kMeasuredRateTolerance * 50000.0);
-  for (const double e_w : log.e_w_V) ASSERT_EQ(e_w, 21.1);
+  for (const double e_w : log.e_w_V) ASSERT_EQ(e_w, testing::AsStored(21.1));
   EXPECT_TRUE(log.gaps.empty());
   EXPECT_TRUE(log.current_saturated.empty());
   EXPECT_EQ(log.Metadata("model_sha256"), Sha256OfFile(kData + "model-paper.json"));

@@ -3,6 +3,7 @@
 // same bytes for a seed, and read back by the weld metrics they give the
 // phase durations that were asked for. Also the excitations it applies.
 
+#include "testing/stored_sample.h"
 #include "gmaw/sim/process_simulator.h"
 
 #include <algorithm>
@@ -26,7 +27,9 @@ namespace {
 // 16 000 runs by chance.
 constexpr double kSimulatorStandardErrors = 4.0;
 // The output equation holds to rounding in a noise-free, ideal-ADC log.
-constexpr double kOutputEquationTolerance_V = 1e-12;
+// The log keeps u and i in float32: each is rounded by 2^-24 of itself,
+// about 2e-6 V at 40 V and 3e-5 A at 500 A, which R_arc takes to 1e-6 V.
+constexpr double kOutputEquationTolerance_V = 1e-5;
 
 ProcessSimulationOptions NoiseFree(double duration_s = 0.5) {
   ProcessSimulationOptions options;
@@ -227,7 +230,7 @@ TEST(ProcessSimulator, AppliesAPrbsAroundTheOperatingPoint) {
   options.excitation.kind = ExcitationKind::kPrbs;
   const ProcessSimulation sim = SimulateProcess(CircuitModel{}, options);
   const std::set<double> levels(sim.log.e_w_V.begin(), sim.log.e_w_V.end());
-  EXPECT_EQ(levels, (std::set<double>{21.1 - 2.0, 21.1 + 2.0}));
+  EXPECT_EQ(levels, (std::set<double>{testing::AsStored(21.1 - 2.0), testing::AsStored(21.1 + 2.0)}));
 }
 
 // ------------------------------------------------------------ excitation

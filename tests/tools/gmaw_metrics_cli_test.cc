@@ -102,7 +102,11 @@ TEST(GmawMetricsCli, RefusesAThresholdThatIsNotAFiniteVoltageInItsRangeSayingThe
 
 TEST_F(GmawMetricsRun, WarnsOfGapsOnStderrAndInTheJson) {
   WeldLog log = ReadWeldLog(WriteSyntheticLog("gapped.csv", 5));
-  for (std::size_t k = log.size() / 2; k < log.size(); ++k) log.time_s[k] += 3e-3;
+  {
+    std::vector<double> t = log.time_s.ToVector();
+    for (std::size_t k = log.size() / 2; k < log.size(); ++k) t[k] += 3e-3;
+    log.time_s = t;
+  }
   MetricsToolOptions options;
   options.log_paths = {Path("gapped.csv")};
   WriteWeldLog(options.log_paths[0], log);
@@ -118,7 +122,7 @@ TEST_F(GmawMetricsRun, WarnsOfGapsOnStderrAndInTheJson) {
 
 TEST_F(GmawMetricsRun, TheBuiltToolExitsTwoForAnInvertedCurrentAFifoAndANanThreshold) {
   WeldLog log = ReadWeldLog(WriteSyntheticLog("inverted.csv", 6));
-  for (double& i : log.i_w_A) i = -i;
+  log.i_w_A.Apply([](double i) { return -i; });
   WriteWeldLog(Path("inverted.csv"), log);
   std::string err;
   EXPECT_EQ(RunBuiltTool("'" + Path("inverted.csv") + "'", &err), kExitBadInput);

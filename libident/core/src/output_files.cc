@@ -268,9 +268,14 @@ OutputFiles::Target& OutputFiles::Find(const std::string& path) {
 }
 
 void OutputFiles::Stage(const std::string& path, std::string_view contents) {
+  Stage(path, [contents](const ChunkSink& write) { write(contents); });
+}
+
+void OutputFiles::Stage(const std::string& path, const ChunkProducer& produce) {
   Target& target = Find(path);
   if (target.write_through) {
-    target.contents.assign(contents);
+    target.contents.clear();
+    produce([&target](std::string_view chunk) { target.contents.append(chunk); });
     target.staged = true;
     return;
   }
@@ -291,7 +296,7 @@ void OutputFiles::Stage(const std::string& path, std::string_view contents) {
   RemoveOnSignal(temporary);
   target.temporary = temporary;
   try {
-    WriteAll(fd, contents, path);
+    produce([fd, &path](std::string_view chunk) { WriteAll(fd, chunk, path); });
     ::fchmod(fd, target.exists ? target.mode : NewFileMode());
     if (target.exists && ::geteuid() == 0) {
       // Ownership kept where the process may set it; a failure leaves the

@@ -55,7 +55,7 @@ double NoiseFloor_A(const std::vector<WeldLog>& logs,
   std::vector<double> squares;
   squares.reserve(available / stride + segments.size() + 1);
   for (std::size_t l = 0; l < logs.size(); ++l) {
-    const std::vector<double>& i = logs[l].i_w_A;
+    const SampleColumn& i = logs[l].i_w_A;
     for (const PhaseSegment& s : segments[l]) {
       if (s.phase != phase) continue;
       for (std::size_t n = s.begin + 1; n + 1 < s.end && n + 1 < i.size(); n += stride) {

@@ -230,7 +230,7 @@ void DiagnoseResiduals(const PhaseModel& model, const FitPoint& point,
   ResidualDelay& delay = diagnosis.delay;
   if (result->residuals.input_constant) return;
   const ResidualWeights current_only{1.0, 0.0};
-  std::vector<double> shifted;
+  std::vector<float> shifted;  // as the log keeps E_W
   for (int d = 0; d <= kMaxDelay; ++d) {
     double sum = 0;
     for (const IdentificationSegment& segment : data.segments) {

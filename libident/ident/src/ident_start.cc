@@ -213,7 +213,7 @@ std::vector<std::array<double, kMaxPhaseParameters>> ShortCircuitCandidates(
   const auto sums = AccumulateRegression<kShortCircuitFeatures>(
       data, [&](const IdentificationSegment& segment, std::size_t begin,
                 std::size_t end, std::size_t m, const RunIntegrals& in) {
-        const std::span<const double> i = segment.i_w_A;
+        const std::span<const float> i = segment.i_w_A;
         const std::size_t lo = std::max(begin, m >= kSmoothingHalfWidth ? m - kSmoothingHalfWidth : 0);
         const std::size_t hi = std::min(end - 1, m + kSmoothingHalfWidth);
         double smooth = 0;

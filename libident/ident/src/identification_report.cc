@@ -54,8 +54,10 @@ SimulatedLog Simulate(const IdentificationResult& result, const std::vector<Weld
 }
 
 // (t, y) over [begin, end) with the NaN samples left out, times scaled.
-FigureSeries Series(const std::string& title, const std::vector<double>& t,
-                    const std::vector<double>& y, std::size_t begin, std::size_t end,
+// (Times and values from a log's columns or from a simulation's vectors.)
+template <typename Times, typename Values>
+FigureSeries Series(const std::string& title, const Times& t,
+                    const Values& y, std::size_t begin, std::size_t end,
                     double time_scale, const std::string& style, std::size_t max_points) {
   std::vector<double> x_kept, y_kept;
   for (std::size_t k = begin; k < end; ++k) {
@@ -79,9 +81,10 @@ FigureSeries Series(const std::string& title, const std::vector<double>& t,
 // minimum in each of `buckets` equal spans of samples, at the span's
 // middle time. Over a whole log of thousands of cycles a trace is a solid
 // band; its envelope shows where the peaks and troughs go.
+template <typename Times, typename Values>
 std::pair<FigureSeries, FigureSeries> Envelope(const std::string& title,
-                                               const std::vector<double>& t,
-                                               const std::vector<double>& y, std::size_t begin,
+                                               const Times& t,
+                                               const Values& y, std::size_t begin,
                                                std::size_t end, std::size_t buckets,
                                                const std::string& style) {
   FigureSeries upper{title, {}, {}, style}, lower{"", {}, {}, style};
@@ -94,8 +97,8 @@ std::pair<FigureSeries, FigureSeries> Envelope(const std::string& title,
     double hi = -std::numeric_limits<double>::infinity(), lo = -hi;
     for (std::size_t k = first; k < last; ++k) {
       if (std::isnan(y[k])) continue;
-      hi = std::max(hi, y[k]);
-      lo = std::min(lo, y[k]);
+      hi = std::max(hi, static_cast<double>(y[k]));
+      lo = std::min(lo, static_cast<double>(y[k]));
     }
     if (!std::isfinite(hi)) continue;
     const double mid_s = 0.5 * (t[first] + t[last - 1]);
@@ -126,7 +129,7 @@ Figure WholeLogEnvelope(const WeldLog& log, const SimulatedLog& simulated,
   FigurePanel voltage{"joint voltage: MSE " + mse(id.short_circuit) + " (short circuit), " +
                           mse(id.arc) + " (arc)",
                       "time (s)", "u_{arc} (V)", {}, {}, {}, false, false, false, {}};
-  const auto add = [&](FigurePanel& panel, const std::vector<double>& measured,
+  const auto add = [&](FigurePanel& panel, const SampleColumn& measured,
                        const std::vector<double>& model, const std::string& colour) {
     auto [m_hi, m_lo] = Envelope("measured, max and min", log.time_s, measured, 0, log.size(),
                                  buckets, "lines lw 2.5 lc rgb '#9e9e9e'");

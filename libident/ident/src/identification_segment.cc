@@ -166,9 +166,9 @@ IdentificationData PrepareIdentificationData(
       segment.start_s = log.time_s[phase_segment.begin];
       const std::size_t b = phase_segment.begin;
       const std::size_t e = phase_segment.end;
-      segment.e_w_V = std::span<const double>(log.e_w_V).subspan(b, e - b);
-      segment.i_w_A = std::span<const double>(log.i_w_A).subspan(b, e - b);
-      segment.u_arc_V = std::span<const double>(log.u_arc_V).subspan(b, e - b);
+      segment.e_w_V = log.e_w_V.span().subspan(b, e - b);
+      segment.i_w_A = log.i_w_A.span().subspan(b, e - b);
+      segment.u_arc_V = log.u_arc_V.span().subspan(b, e - b);
       // The switch lies somewhere in the step before the first sample;
       // halfway is its expected instant.
       segment.pre_e_w_V = log.e_w_V[b - 1];

@@ -294,9 +294,9 @@ class Segmenter {
     return slope / standard_error;
   }
 
-  const std::vector<double>& t_;
-  const std::vector<double>& i_;
-  const std::vector<double>& u_;
+  const TimeColumn& t_;
+  const SampleColumn& i_;
+  const SampleColumn& u_;
   const SegmentationOptions& options_;
   std::vector<Run> runs_;
 };

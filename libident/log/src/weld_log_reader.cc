@@ -344,7 +344,7 @@ const char* ParseShortDecimal(const char* p, const char* end, char point, double
 // regular clock gives few distinct steps, each many times) and keeps the
 // few others inside it, among which the median is then selected. If the
 // bracket misses, all steps are selected among.
-double MedianStep_s(const std::vector<double>& t) {
+double MedianStep_s(const TimeColumn& t) {
   const std::size_t n = t.size() - 1;
   const std::size_t rank = n / 2;
   const auto step = [&t](std::size_t k) { return t[k + 1] - t[k]; };
@@ -381,20 +381,30 @@ double MedianStep_s(const std::vector<double>& t) {
       return select(inside, at - at_pivot);
     }
   }
-  std::vector<double> steps(n);
-  for (std::size_t k = 0; k < n; ++k) steps[k] = step(k);
-  return select(steps, rank);
+  // Steps spread too widely for the bracket: all of them, those of a long
+  // log in float32 to keep the memory at 4 bytes a sample (the median to
+  // 6e-8 of itself).
+  constexpr std::size_t kExactSteps = std::size_t{1} << 22;
+  if (n <= kExactSteps) {
+    std::vector<double> steps(n);
+    for (std::size_t k = 0; k < n; ++k) steps[k] = step(k);
+    return select(steps, rank);
+  }
+  std::vector<float> steps(n);
+  for (std::size_t k = 0; k < n; ++k) steps[k] = static_cast<float>(step(k));
+  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(rank), steps.end());
+  return steps[rank];
 }
 
 // The columns are large and written once, front to back: transparent huge
 // pages let the kernel map them 2 MB at a time instead of faulting 4-KB
 // pages one by one, which costs more than parsing the numbers (numpy
 // advises its large arrays the same way). Only a hint: ignored if refused.
-void AdviseHugePages(const std::vector<double>& column) {
+void AdviseHugePages(const SampleColumn& column) {
   constexpr std::uintptr_t kPage = 4096;
   constexpr std::size_t kHugePage = std::size_t{2} << 20;
   const auto first = reinterpret_cast<std::uintptr_t>(column.data());
-  const std::uintptr_t last = first + column.capacity() * sizeof(double);
+  const std::uintptr_t last = first + column.capacity() * sizeof(float);
   const std::uintptr_t begin = (first + kPage - 1) & ~(kPage - 1);
   const std::uintptr_t end = last & ~(kPage - 1);
   if (end <= begin || end - begin < 2 * kHugePage) return;
@@ -453,13 +463,14 @@ class Parser {
 
   WeldLog Finish() {
     if (rows_begun_) {
-      for (std::size_t k = 0; k < kept_.size(); ++k) out_[k]->resize(samples_);
+      for (std::size_t k = 0; k < kept_.size(); ++k) {
+        if (out_[k] != nullptr) out_[k]->resize(samples_);
+      }
     }
     if (samples_ < 2) {
       Fail(std::max<std::size_t>(line_, 1), 0,
            "only " + std::to_string(samples_) + " sample(s): a weld log needs at least two");
     }
-    ApplyUnitFactors();
     if (rebuild_time_) RebuildTime();
     if (std::isfinite(options_.constant_source_voltage_V)) {
       log_.e_w_V.assign(samples_, options_.constant_source_voltage_V);
@@ -774,25 +785,28 @@ class Parser {
     }
   }
 
-  std::vector<double>& Column(LogSignal signal) {
+  // The column of a signal other than time.
+  SampleColumn& Column(LogSignal signal) {
     switch (signal) {
-      case LogSignal::kTime: return log_.time_s;
+      case LogSignal::kTime: break;
       case LogSignal::kSourceVoltage: return log_.e_w_V;
       case LogSignal::kCurrent: return log_.i_w_A;
       case LogSignal::kJointVoltage: return log_.u_arc_V;
     }
-    throw std::logic_error("unknown LogSignal");
+    throw std::logic_error("Column: time is a TimeColumn");
   }
 
   // Room for `rows` samples in every kept column, which are filled in
   // place and grow only if the log has more rows than foreseen.
   void MakeRoom(std::size_t rows) {
     for (std::size_t k = 0; k < kept_.size(); ++k) {
+      factor_[k] = kept_[k].factor;
+      if (static_cast<int>(k) == time_slot_) continue;  // sealed block by block
       out_[k] = &Column(kept_[k].signal->signal);
       out_[k]->resize(samples_);
       out_[k]->reserve(rows);
       AdviseHugePages(*out_[k]);
-      out_[k]->resize(rows);
+      out_[k]->resize_for_writing(rows);
       next_[k] = out_[k]->data() + samples_;
     }
     room_ = rows;
@@ -919,7 +933,11 @@ class Parser {
             previous_time_ = value;
             previous_time_line_ = line;
           }
-          *next_[slot]++ = value;
+          if (slot == time_slot_) {
+            log_.time_s.push_back(value * factor_[slot]);
+          } else {
+            *next_[slot]++ = static_cast<float>(value * factor_[slot]);
+          }
           low_[slot] = std::min(low_[slot], value);
           high_[slot] = std::max(high_[slot], value);
           p = parsed.ptr;
@@ -961,18 +979,11 @@ class Parser {
     return stop_at;
   }
 
-  void ApplyUnitFactors() {
-    for (const KeptColumn& kept : kept_) {
-      if (kept.factor == 1.0) continue;
-      for (double& value : Column(kept.signal->signal)) value *= kept.factor;
-    }
-  }
-
   // t_k = t_0 + k / rate: the time column (if any) only gives t_0, and
   // its mean step must agree with the rate given.
   void RebuildTime() {
     constexpr double kRateTolerance = 0.02;  // a clock is good to far better than 2 %
-    std::vector<double>& t = log_.time_s;
+    const TimeColumn& t = log_.time_s;
     const double step = 1.0 / options_.rate_Hz;
     if (time_slot_ >= 0 && t.size() >= 2) {
       const double mean_step = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
@@ -986,8 +997,7 @@ class Parser {
       }
     }
     const double t0 = t.empty() ? 0.0 : t.front();
-    t.resize(samples_);
-    for (std::size_t k = 0; k < samples_; ++k) t[k] = t0 + static_cast<double>(k) * step;
+    log_.time_s = TimeColumn::Uniform(t0, step, samples_);
   }
 
   std::string ColumnNameOf(LogSignal signal) const {
@@ -1068,7 +1078,7 @@ class Parser {
   bool has_current() const { return !log_.i_w_A.empty(); }
 
   void MeasureSampling() {
-    const std::vector<double>& t = log_.time_s;
+    const TimeColumn& t = log_.time_s;
     log_.sample_time_s = MedianStep_s(t);
     log_.rate_Hz = 1.0 / log_.sample_time_s;
     double sum = 0, sum_squares = 0;
@@ -1093,15 +1103,16 @@ class Parser {
   // minimum when that is negative: a DC weld never drives current or
   // voltage below zero, so a flat negative extreme is the sensor's.
   std::vector<std::size_t> FlatTops(LogSignal signal) {
-    const std::vector<double>& x = Column(signal);
+    const SampleColumn& x = Column(signal);
     std::vector<std::size_t> flagged;
     if (x.empty()) return flagged;
     double minimum = 0, maximum = 0;
     for (std::size_t k = 0; k < kept_.size(); ++k) {
       if (kept_[k].signal->signal != signal) continue;
-      // Scaling by a positive unit factor keeps the extremes where they are.
-      minimum = low_[k] * kept_[k].factor;
-      maximum = high_[k] * kept_[k].factor;
+      // Scaling by a positive unit factor keeps the extremes where they
+      // are; they are stored, as every value, rounded to float32.
+      minimum = static_cast<float>(low_[k] * kept_[k].factor);
+      maximum = static_cast<float>(high_[k] * kept_[k].factor);
     }
     std::size_t k = 0;
     while (k < x.size()) {
@@ -1143,8 +1154,11 @@ class Parser {
   std::vector<int> slot_of_field_;
   int time_slot_ = -1;
   // By kept column: its vector, where its next value goes, its extremes.
-  std::array<std::vector<double>*, kSignalCount> out_{};
-  std::array<double*, kSignalCount> next_{};
+  // (The unit factor is applied as each value is stored, before its
+  // rounding to float32; the extremes are of the values as written.)
+  std::array<SampleColumn*, kSignalCount> out_{};
+  std::array<float*, kSignalCount> next_{};
+  std::array<double, kSignalCount> factor_{{1, 1, 1, 1}};
   std::array<double, kSignalCount> low_{{kInfinity, kInfinity, kInfinity, kInfinity}};
   std::array<double, kSignalCount> high_{{-kInfinity, -kInfinity, -kInfinity, -kInfinity}};
   std::size_t samples_ = 0;

@@ -2,7 +2,9 @@
 // is the shortest text that reads back to the same double, so a log
 // survives a write and a read bit for bit.
 
+#include <algorithm>
 #include <charconv>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -17,13 +19,53 @@ namespace {
 
 struct OutputColumn {
   const char* name;
-  const std::vector<double>* values;
+  const SampleColumn* values;
 };
 
-void AppendShortest(std::string& out, double value) {
+// A signal's sample: the shortest text that reads back to the same float32
+// (the column's storage), so that a log survives a write and a read bit
+// for bit.
+void AppendShortest(std::string& out, float value) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
   out.append(buffer, result.ptr);
+}
+
+// A time: the shortest text within TimeColumn::kTimeResolution of a step
+// of the value (what the column keeps of a time), "2e-05" rather than the
+// "2.0000000000000002e-05" a uniform clock's t_b + j T_b can give.
+void AppendTime(std::string& out, double t_s, double step_s) {
+  const double tolerance = 0.5 * TimeColumn::kTimeResolution * step_s;
+  char buffer[32];
+  const auto exact = std::to_chars(buffer, buffer + sizeof buffer, t_s);
+  // A time that is already short (the clock's own decimals) is the common
+  // case; otherwise the fewest significant digits within the tolerance,
+  // which only grow closer as digits are added: a bisection.
+  constexpr std::ptrdiff_t kShortTime = 10;
+  if (exact.ptr - buffer <= kShortTime) {
+    out.append(buffer, exact.ptr);
+    return;
+  }
+  const auto within = [&](int digits, double* back) {
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, t_s,
+                                      std::chars_format::general, digits);
+    std::from_chars(buffer, result.ptr, *back);
+    return std::abs(*back - t_s) <= tolerance;
+  };
+  int low = 1, high = 17;  // 17 digits always give t_s back
+  double back = t_s;
+  while (low < high) {
+    const int middle = (low + high) / 2;
+    if (within(middle, &back)) {
+      high = middle;
+    } else {
+      low = middle + 1;
+    }
+  }
+  if (high < 17) within(high, &back); else back = t_s;
+  // That decimal's own shortest form, as for any other number.
+  const auto shortest = std::to_chars(buffer, buffer + sizeof buffer, back);
+  out.append(buffer, shortest.ptr);
 }
 
 void CheckMetadata(const std::string& key, const std::string& value) {
@@ -42,10 +84,13 @@ void CheckMetadata(const std::string& key, const std::string& value) {
 
 }  // namespace
 
-std::string FormatWeldLog(const WeldLog& log) {
+namespace {
+
+// The log as text, handed to `write` in pieces of about kChunkBytes.
+void ProduceWeldLog(const WeldLog& log, const OutputFiles::ChunkSink& write) {
   const std::size_t n = log.time_s.size();
   if (n == 0) throw std::invalid_argument("FormatWeldLog: the log has no samples");
-  std::vector<OutputColumn> columns = {{"t_s", &log.time_s}};
+  std::vector<OutputColumn> columns;
   const OutputColumn optional[] = {
       {"e_w_V", &log.e_w_V}, {"i_w_A", &log.i_w_A}, {"u_arc_V", &log.u_arc_V}};
   for (const OutputColumn& column : optional) {
@@ -56,6 +101,12 @@ std::string FormatWeldLog(const WeldLog& log) {
                                   " samples, time has " + std::to_string(n));
     }
     columns.push_back(column);
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!std::isfinite(log.time_s[k])) {
+      throw std::invalid_argument("FormatWeldLog: t_s sample " + std::to_string(k) +
+                                  " is not finite");
+    }
   }
   for (const OutputColumn& column : columns) {
     for (std::size_t k = 0; k < n; ++k) {
@@ -73,30 +124,55 @@ std::string FormatWeldLog(const WeldLog& log) {
     }
   }
 
+  constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
   std::string out;
-  // Shortest doubles take at most 24 characters; most take far fewer.
-  out.reserve(n * columns.size() * 14 + 256);
+  out.reserve(kChunkBytes + 256);
   for (const auto& [key, value] : log.metadata) {
     CheckMetadata(key, value);
     out += "# " + key + ": " + value + "\n";
   }
-  for (std::size_t c = 0; c < columns.size(); ++c) {
-    if (c > 0) out += ',';
-    out += columns[c].name;
+  out += "t_s";
+  for (const OutputColumn& column : columns) {
+    out += ',';
+    out += column.name;
   }
   out += '\n';
   for (std::size_t k = 0; k < n; ++k) {
-    for (std::size_t c = 0; c < columns.size(); ++c) {
-      if (c > 0) out += ',';
-      AppendShortest(out, (*columns[c].values)[k]);
+    // Kept to a fraction of the shorter of its two steps (a gap's long
+    // step does not loosen it).
+    double step_s = std::numeric_limits<double>::infinity();
+    if (k + 1 < n) step_s = log.time_s[k + 1] - log.time_s[k];
+    if (k > 0) step_s = std::min(step_s, log.time_s[k] - log.time_s[k - 1]);
+    AppendTime(out, log.time_s[k], n > 1 ? step_s : 0.0);
+    for (const OutputColumn& column : columns) {
+      out += ',';
+      AppendShortest(out, static_cast<float>((*column.values)[k]));
     }
     out += '\n';
+    if (out.size() >= kChunkBytes) {
+      write(out);
+      out.clear();
+    }
   }
-  return out;
+  write(out);
+}
+
+}  // namespace
+
+std::string FormatWeldLog(const WeldLog& log) {
+  std::string text;
+  ProduceWeldLog(log, [&text](std::string_view chunk) { text.append(chunk); });
+  return text;
+}
+
+void StageWeldLog(OutputFiles& outputs, const std::string& path, const WeldLog& log) {
+  outputs.Stage(path, [&log](const OutputFiles::ChunkSink& write) { ProduceWeldLog(log, write); });
 }
 
 void WriteWeldLog(const std::string& path, const WeldLog& log) {
-  WriteFileAtomically(path, FormatWeldLog(log));
+  OutputFiles outputs;
+  StageWeldLog(outputs, path, log);
+  outputs.Commit();
 }
 
 }  // namespace gmaw

@@ -33,14 +33,14 @@ double SampleStandardDeviation(const std::vector<double>& x) {
   return std::sqrt(sum / static_cast<double>(x.size() - 1));
 }
 
-double RootMeanSquare(const std::vector<double>& x, std::size_t begin, std::size_t end) {
+double RootMeanSquare(const SampleColumn& x, std::size_t begin, std::size_t end) {
   if (end <= begin) return kNaN;
   double sum = 0;
   for (std::size_t k = begin; k < end; ++k) sum += x[k] * x[k];
   return std::sqrt(sum / static_cast<double>(end - begin));
 }
 
-double MedianStep_s(const std::vector<double>& t) {
+double MedianStep_s(const TimeColumn& t) {
   std::vector<double> steps;
   for (std::size_t k = 1; k < t.size(); ++k) steps.push_back(t[k] - t[k - 1]);
   if (steps.empty()) return kNaN;
@@ -49,7 +49,7 @@ double MedianStep_s(const std::vector<double>& t) {
   return *middle;
 }
 
-double SlopeOf(const std::vector<double>& t, const std::vector<double>& y, std::size_t begin,
+double SlopeOf(const TimeColumn& t, const SampleColumn& y, std::size_t begin,
                std::size_t end) {
   const double n = static_cast<double>(end - begin);
   double t_mean = 0, y_mean = 0;
@@ -70,7 +70,7 @@ double SlopeOf(const std::vector<double>& t, const std::vector<double>& y, std::
 
 double RampSlope(const WeldLog& log, const PhaseSegment& phase, double sample_time_s) {
   if (phase.size() < 2) return kNaN;
-  const std::vector<double>& i = log.i_w_A;
+  const SampleColumn& i = log.i_w_A;
   const auto window =
       static_cast<std::size_t>(std::max(1.0, std::round(kSmoothingWindow_s / sample_time_s)));
   const std::size_t half = window / 2;
@@ -131,6 +131,18 @@ double Median(std::vector<double> x) {
   return *middle;
 }
 
+// The median of a column from at most kMedianSamples of its samples,
+// evenly spread: a sign test needs no more, and a log of gigabytes is not
+// copied whole.
+double SubsampledMedian(const SampleColumn& x) {
+  constexpr std::size_t kMedianSamples = std::size_t{1} << 20;
+  const std::size_t stride = std::max<std::size_t>(1, x.size() / kMedianSamples);
+  std::vector<double> subsample;
+  subsample.reserve(x.size() / stride + 1);
+  for (std::size_t k = 0; k < x.size(); k += stride) subsample.push_back(x[k]);
+  return Median(std::move(subsample));
+}
+
 void WarnOfGaps(const WeldLog& log, double sample_time_s, WeldMetrics& m) {
   if (log.gaps.empty()) return;
   m.sampling_gaps = log.gaps.size();
@@ -148,7 +160,7 @@ void WarnOfGaps(const WeldLog& log, double sample_time_s, WeldMetrics& m) {
 }
 
 void WarnOfSaturation(const WeldLog& log, WeldMetrics& m) {
-  const auto clip_level = [](const std::vector<double>& x, const std::vector<std::size_t>& at) {
+  const auto clip_level = [](const SampleColumn& x, const std::vector<std::size_t>& at) {
     return Shortest(x[at.front()], 6);
   };
   if (!log.current_saturated.empty()) {
@@ -187,7 +199,7 @@ void WarnOfSaturation(const WeldLog& log, WeldMetrics& m) {
 // joint voltage is low; a reversed sensor gives the opposite.
 void WarnOfInvertedCurrent(const WeldLog& log, const std::vector<double>& sc_slopes,
                            const std::vector<double>& arc_slopes, WeldMetrics& m) {
-  const double median_A = Median(log.i_w_A);
+  const double median_A = SubsampledMedian(log.i_w_A);
   std::string evidence;
   if (median_A < -kInvertedMedianCurrent_A) {
     evidence = "its median is " + Shortest(median_A) + " A, and a weld current is positive";

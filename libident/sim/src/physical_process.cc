@@ -435,7 +435,7 @@ PhysicalSimulation SimulatePhysicalProcess(const PhysicalProcessParameters& para
                   {"excitation", ExcitationKindName(options.excitation.kind)},
                   {"e_w_V", Shortest(options.excitation.e_w_V)}};
   log.metadata.insert(log.metadata.end(), options.metadata.begin(), options.metadata.end());
-  log.time_s.resize(n);
+  log.time_s.clear();
   log.e_w_V.resize(n);
   log.i_w_A.resize(n);
   log.u_arc_V.resize(n);
@@ -449,10 +449,10 @@ PhysicalSimulation SimulatePhysicalProcess(const PhysicalProcessParameters& para
     const double e_w = excitation.Next_V();
     const AcquiredSample sample =
         acquisition.Sample(e_w, plant.sensed_current_A(), plant.sensed_voltage_V());
-    log.time_s[k] = acquisition_options.SampleTime_s(k);
-    log.e_w_V[k] = sample.e_w_V;
-    log.i_w_A[k] = sample.i_w_A;
-    log.u_arc_V[k] = sample.u_arc_V;
+    log.time_s.push_back(acquisition_options.SampleTime_s(k));
+    log.e_w_V.Set(k, sample.e_w_V);
+    log.i_w_A.Set(k, sample.i_w_A);
+    log.u_arc_V.Set(k, sample.u_arc_V);
     result.current_saturated += sample.current_saturated;
     result.voltage_saturated += sample.voltage_saturated;
     plant.Advance(e_w, acquisition_options.SampleTime_s(k + 1), &result.switches);
@@ -514,7 +514,7 @@ PhysicalSimulation SimulatePhysicalProcessToFiles(const std::string& physical_pa
     with_source.metadata.emplace_back("physical_sha256", Sha256OfFile(physical_path));
   }
   PhysicalSimulation simulation = SimulatePhysicalProcess(parameters, with_source);
-  outputs.Stage(log_path, FormatWeldLog(simulation.log));
+  StageWeldLog(outputs, log_path, simulation.log);
   if (!truth_path.empty()) {
     outputs.Stage(truth_path,
                   DumpJson(PhysicalTruthToJson(parameters, with_source, simulation)));

@@ -115,7 +115,7 @@ void SimulateProcess(const CircuitModel& model,
       {"e_w_V", Shortest(options.excitation.e_w_V)}};
   log.metadata.insert(log.metadata.end(), options.metadata.begin(),
                       options.metadata.end());
-  log.time_s.resize(n);
+  log.time_s.clear();
   log.e_w_V.resize(n);
   log.i_w_A.resize(n);
   log.u_arc_V.resize(n);
@@ -135,10 +135,10 @@ void SimulateProcess(const CircuitModel& model,
     const double e_w = excitation.Next_V();
     const AcquiredSample sample =
         acquisition.Sample(e_w, plant.current_A(), plant.joint_voltage_V());
-    log.time_s[k] = t_k;
-    log.e_w_V[k] = sample.e_w_V;
-    log.i_w_A[k] = sample.i_w_A;
-    log.u_arc_V[k] = sample.u_arc_V;
+    log.time_s.push_back(t_k);
+    log.e_w_V.Set(k, sample.e_w_V);
+    log.i_w_A.Set(k, sample.i_w_A);
+    log.u_arc_V.Set(k, sample.u_arc_V);
     truth.current_saturated += sample.current_saturated;
     truth.voltage_saturated += sample.voltage_saturated;
 
@@ -271,7 +271,7 @@ ProcessSimulation SimulateProcessToFiles(const std::string& model_path,
   ProcessSimulationOptions with_source = options;
   with_source.metadata.emplace_back("model_sha256", Sha256OfFile(model_path));
   ProcessSimulation simulation = SimulateProcess(model, with_source);
-  outputs.Stage(log_path, FormatWeldLog(simulation.log));
+  StageWeldLog(outputs, log_path, simulation.log);
   if (!truth_path.empty()) outputs.Stage(truth_path, DumpJson(ProcessTruthToJson(simulation.truth)));
   outputs.Commit();
   simulation.log.path = log_path;

@@ -33,6 +33,7 @@
 // uncommitted, and on SIGINT, SIGTERM and SIGHUP (the signal is then
 // re-raised, so the exit status still says which signal ended the run).
 
+#include <functional>
 #include <string>
 #include <string_view>
 #include <sys/types.h>
@@ -62,6 +63,13 @@ class OutputFiles {
   // full disk fails here, before anything is replaced); a path not yet
   // declared is declared first.
   void Stage(const std::string& path, std::string_view contents);
+
+  // The same for contents too large to hold at once (a weld log of
+  // gigabytes): `produce` writes them piece by piece to the sink it is
+  // given. A devices' or FIFO's contents are still held until Commit.
+  using ChunkSink = std::function<void(std::string_view)>;
+  using ChunkProducer = std::function<void(const ChunkSink&)>;
+  void Stage(const std::string& path, const ChunkProducer& produce);
 
   // Puts every staged file in place: renames (regular targets) first, then
   // writes through (devices, FIFOs). After Commit the object holds nothing.

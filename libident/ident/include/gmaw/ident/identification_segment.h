@@ -41,7 +41,7 @@ struct IdentificationSegment {
   std::size_t log_index = 0;  // which of the logs
   std::size_t begin = 0;      // index of the first sample in that log
   double start_s = 0;
-  std::span<const double> e_w_V, i_w_A, u_arc_V;  // the segment's samples
+  std::span<const float> e_w_V, i_w_A, u_arc_V;  // the segment's samples (float32, as the log keeps them)
   // Step n (sample n to n+1) is steps_s[StepIndex(n)] of the phase's
   // IdentificationData: step_index[n], or uniform_step_index when the
   // segment is sampled evenly (step_index then empty).

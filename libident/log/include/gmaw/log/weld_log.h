@@ -31,7 +31,11 @@
 #include <utility>
 #include <vector>
 
+#include "gmaw/log/sample_column.h"
+
 namespace gmaw {
+
+class OutputFiles;
 
 // The four signals a weld log can carry.
 enum class LogSignal { kTime, kSourceVoltage, kCurrent, kJointVoltage };
@@ -95,11 +99,13 @@ struct WeldLog {
   std::string path;  // as given; named in every message about this log
   std::vector<std::pair<std::string, std::string>> metadata;  // `# key: value`
 
-  // Samples in SI units; a column the log does not have is empty.
-  std::vector<double> time_s;
-  std::vector<double> e_w_V;    // source voltage E_W (the control input)
-  std::vector<double> i_w_A;    // weld current
-  std::vector<double> u_arc_V;  // joint voltage
+  // Samples in SI units; a column the log does not have is empty. The
+  // signals are float32 and the time a uniform clock where it is one
+  // (sample_column.h): a log takes 12 to 16 bytes a sample in memory.
+  TimeColumn time_s;
+  SampleColumn e_w_V;    // source voltage E_W (the control input)
+  SampleColumn i_w_A;    // weld current
+  SampleColumn u_arc_V;  // joint voltage
 
   // What the reader measured of the sampling.
   double sample_time_s = 0;       // median step
@@ -161,5 +167,8 @@ class WeldLogStreamReader {
 // The same log gives the same bytes.
 std::string FormatWeldLog(const WeldLog& log);
 void WriteWeldLog(const std::string& path, const WeldLog& log);
+// Stages the log in `outputs` as it is formatted, a megabyte at a time,
+// never holding its whole text (OutputFiles commits it with the run).
+void StageWeldLog(OutputFiles& outputs, const std::string& path, const WeldLog& log);
 
 }  // namespace gmaw
