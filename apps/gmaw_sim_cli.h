@@ -37,6 +37,7 @@ struct SimToolOptions {
   // Everything the simulation needs but the model; --e-w-V sets
   // simulation.excitation.e_w_V.
   ProcessSimulationOptions simulation;
+  bool rate_given = false;  // --rate-Hz on the command line
 };
 
 inline void AddSimOptions(CLI::App& app, SimToolOptions& options) {
@@ -86,8 +87,12 @@ inline void AddSimOptions(CLI::App& app, SimToolOptions& options) {
   source->require_option(1);
   app.add_option("--duration-s", sim.duration_s, "simulated time")
       ->check(CLI::PositiveNumber);
-  app.add_option("--rate-Hz", sim.acquisition.rate_Hz, "sample rate")
-      ->check(CLI::PositiveNumber);
+  app.add_option("--rate-Hz", sim.acquisition.rate_Hz,
+                 "sample rate (closed loop: must divide the control rate; when not given, "
+                 "every control step's sample, or every so many's with E_W their mean, at "
+                 "or above 50 kHz)")
+      ->check(CLI::PositiveNumber)
+      ->each([&options](const std::string&) { options.rate_given = true; });
   app.add_option("--seed", sim.seed, "seed of the transfer, noise and PRBS draws");
   app.add_option("--truth", options.truth_path,
                  "also write the truth (gmaw-truth/1): parameters, seed, switching instants");
@@ -182,6 +187,7 @@ inline int RunClosedLoopSim(const SimToolOptions& options) {
   closed.transfer = sim.transfer;
   closed.acquisition = sim.acquisition;
   closed.log_rate_Hz = sim.acquisition.rate_Hz;
+  closed.log_rate_follows_control = !options.rate_given;
   const ClosedLoopSimulation simulation = [&] {
     try {
       if (physical) {

@@ -60,6 +60,8 @@ PY
 [[ -x $root/bench/compare_reader.sh ]] && section "Weld-log reader beside numpy.loadtxt (50 MB log)" "$root/bench/compare_reader.sh" "$build"
 [[ -x $root/bench/compare_ident.sh ]] && section "Identification beside SciPy least_squares (2 s, 100 kHz log)" "$root/bench/compare_ident.sh" "$build"
 [[ -x $root/bench/ident_accuracy.sh ]] && section "Identification accuracy and interval calibration (20 seeds per circuit)" "$root/bench/ident_accuracy.sh" "$build"
+# GMAW_BENCH_MEMORY_DURATIONS="400 4000" adds the 11-GB log (5 minutes).
+[[ -x $root/bench/memory.sh ]] && section "Memory on large logs (100 kHz, open loop)" "$root/bench/memory.sh" "$build" ${GMAW_BENCH_MEMORY_DURATIONS:-400}
 google_benchmark "Weld-log reader (Google Benchmark)" weld_log_bench
 google_benchmark "Process simulator and CSV writer" simulator_bench
 google_benchmark "Identification" identification_bench

@@ -23,8 +23,10 @@ namespace gmaw::fw {
 namespace {
 
 constexpr std::uint32_t kPwmRate_Hz = gain_table::kPwmRate_Hz;
-static_assert(PwmRateIsExact(kPwmRate_Hz),
-              "the PWM rate must divide TIM1's 168 MHz into a whole centre-aligned period");
+static_assert(PwmRateIsTimed(kPwmRate_Hz) &&
+                  PwmHalfPeriodCounts(kPwmRate_Hz) == gain_table::kPwmHalfPeriodCounts,
+              "the PWM rate must be timed by TIM1's 168 MHz within 0.5 %, at the ARR codegen "
+              "wrote");
 static_assert(gain_table::kDutyMax <= kHardwareMaxDuty &&
                   gain_table::kConverterDutyMax <= kHardwareMaxDuty,
               "the design or the machine needs more than the forward converter's 50 % duty");

@@ -25,14 +25,20 @@ inline constexpr float kHardwareMaxDuty = 0.5f;
 
 inline constexpr unsigned kPwmPin = 8;  // PA8 = TIM1_CH1
 
-// TIM1's ARR for a PWM rate.
+// TIM1's ARR for a PWM rate: the whole number of timer clocks nearest to
+// half its period (45 kHz: 1866.7, ARR 1867, PWM at 44 992 Hz).
 constexpr std::uint32_t PwmHalfPeriodCounts(std::uint32_t pwm_rate_Hz) {
-  return kTim1ClockFrequency_Hz / (2 * pwm_rate_Hz);
+  return (kTim1ClockFrequency_Hz + pwm_rate_Hz) / (2 * pwm_rate_Hz);
 }
-constexpr bool PwmRateIsExact(std::uint32_t pwm_rate_Hz) {
-  return pwm_rate_Hz > 0 && kTim1ClockFrequency_Hz % (2 * pwm_rate_Hz) == 0 &&
-         PwmHalfPeriodCounts(pwm_rate_Hz) >= 2 &&
-         PwmHalfPeriodCounts(pwm_rate_Hz) <= 0xFFFF;
+// Whether that ARR fits the 16-bit register and times the rate within
+// 0.5 % (machine.json's limit: |2 ARR rate - clock| <= clock / 200).
+constexpr bool PwmRateIsTimed(std::uint32_t pwm_rate_Hz) {
+  if (pwm_rate_Hz == 0) return false;
+  const std::uint64_t arr = PwmHalfPeriodCounts(pwm_rate_Hz);
+  const std::uint64_t period = 2 * arr * pwm_rate_Hz;
+  const std::uint64_t error =
+      period > kTim1ClockFrequency_Hz ? period - kTim1ClockFrequency_Hz : kTim1ClockFrequency_Hz - period;
+  return arr >= 2 && arr <= 0xFFFF && 200 * error <= kTim1ClockFrequency_Hz;
 }
 // TIM1's repetition counter for one update event (the ADC's trigger, so
 // one control step) every `periods_per_step` PWM periods: centre-aligned,

@@ -596,6 +596,10 @@ ClosedLoopSimulation SimulateClosedLoopToFiles(const std::string& model_path,
   RejectUnknownDesignKeys(design.root());
   const ControllerConfig controller = ControllerConfigFromJson(design.root().At("controller"));
   ClosedLoopOptions with_sources = options;
+  if (options.log_rate_follows_control) {
+    with_sources.log_rate_Hz =
+        ClosedLoopLogRate_Hz(controller.control_rate_Hz, options.log_rate_Hz);
+  }
   with_sources.metadata.emplace_back("model_sha256", Sha256OfFile(model_path));
   with_sources.metadata.emplace_back("design_sha256", design.sha256());
   ClosedLoopSimulation simulation = SimulateClosedLoop(model, controller, with_sources);
@@ -627,6 +631,10 @@ ClosedLoopSimulation SimulatePhysicalClosedLoopToFiles(const std::string& physic
   RejectUnknownDesignKeys(design.root());
   const ControllerConfig controller = ControllerConfigFromJson(design.root().At("controller"));
   ClosedLoopOptions with_sources = options;
+  if (options.log_rate_follows_control) {
+    with_sources.log_rate_Hz =
+        ClosedLoopLogRate_Hz(controller.control_rate_Hz, options.log_rate_Hz);
+  }
   with_sources.metadata.emplace_back("process", "physical");
   if (!physical_path.empty()) {
     with_sources.metadata.emplace_back("physical_sha256", Sha256OfFile(physical_path));

@@ -151,10 +151,10 @@ TEST(GainTableRefusal, RefusesADesignForAnotherControlRateThanTheMachines) {
   EXPECT_THAT(GainTableRefusal(source, TemplateMachine(50e3)), HasSubstr("not the machine's"));
 }
 
-TEST(GainTableRefusal, RefusesARateThatIsNotAWholePwmPeriodOfTheTimer) {
+TEST(GainTableRefusal, RefusesARateTheTimersSixteenBitsCannotTime) {
   GainTableSource source = ReadGainTableSource(kGainTableFixture);
-  source.controller.control_rate_Hz = 99'999;
-  EXPECT_THAT(GainTableRefusal(source, TemplateMachine(99'999)), HasSubstr("99999 Hz"));
+  source.controller.control_rate_Hz = 99'999;  // 840.004 clocks: ARR 840, 0.001 % fast
+  EXPECT_EQ(GainTableRefusal(source, TemplateMachine(99'999)), "");
   source.controller.control_rate_Hz = 1'000;  // ARR 84000: beyond 16 bits
   EXPECT_THAT(GainTableRefusal(source, TemplateMachine(1'000)), HasSubstr("1000 Hz"));
 }

@@ -83,6 +83,7 @@ TEST_F(CodegenMachineTest, StepsTheControllerEverySoManyPwmPeriods) {
   ASSERT_EQ(Generate(DesignFor(machine)).status, CodegenStatus::kWritten);
   EXPECT_THAT(Header(), HasSubstr("kPwmRate_Hz = 200000;"));
   EXPECT_THAT(Header(), HasSubstr("kPwmPeriodsPerControlStep = 2;"));
+  EXPECT_THAT(Header(), HasSubstr("kPwmHalfPeriodCounts = 420;"));  // 168 MHz / 400 kHz
 }
 
 TEST_F(CodegenMachineTest, WithNoMachineWritesTheTemplatesBoard) {

@@ -37,9 +37,21 @@ ControlPath MakePath(float duty_max = 0.5f) {
 
 TEST(PwmTiming, GivesOneCentreAlignedPeriodPerControlPeriodOfTheTimer) {
   EXPECT_EQ(kArr * 2 * 100'000u, kTim1ClockFrequency_Hz);
-  EXPECT_TRUE(PwmRateIsExact(100'000));
-  EXPECT_FALSE(PwmRateIsExact(99'999));
-  EXPECT_FALSE(PwmRateIsExact(1'000));  // ARR beyond 16 bits
+  EXPECT_TRUE(PwmRateIsTimed(100'000));
+  EXPECT_FALSE(PwmRateIsTimed(1'000));  // ARR beyond 16 bits
+  EXPECT_FALSE(PwmRateIsTimed(0));
+}
+
+TEST(PwmTiming, TimesARateThatIsNoWholeNumberOfClocksByTheNearestHalfPeriod) {
+  EXPECT_EQ(PwmHalfPeriodCounts(45'000), 1867u);  // 1866.67 clocks: not 1866
+  EXPECT_EQ(PwmHalfPeriodCounts(99'999), 840u);
+  EXPECT_TRUE(PwmRateIsTimed(45'000));
+  // Beyond machine.json's 0.5 %: 168 MHz / (2 x 168) = 500 kHz; 1.3 MHz
+  // needs 64.6 clocks, ARR 65, 0.6 % off.
+  EXPECT_TRUE(PwmRateIsTimed(500'000));
+  EXPECT_FALSE(PwmRateIsTimed(1'300'000));
+  // The same ARR as the host's machine description writes into the header.
+  EXPECT_EQ(PwmHalfPeriodCounts(gain_table::kPwmRate_Hz), gain_table::kPwmHalfPeriodCounts);
 }
 
 TEST(PwmTiming, UpdatesOncePerControlStepOfAnyNumberOfPwmPeriods) {

@@ -21,6 +21,7 @@
 // The machine: Intellimig 500 with the firmware template's board
 //   machine sha256 none (the template's board)
 //   PWM 100000 Hz, 1 period(s) per control step;
+//   TIM1 ARR 840: PWM at 100000 Hz, control at 100000 Hz;
 //   converter duty in [0, 0.5]
 //   i_W = (counts - 0) x 0.15 A, U_arc = (counts - 0) x 0.02 V
 //   overcurrent trip at 550 A
@@ -52,6 +53,8 @@ inline constexpr float kDutyMax = 0x1p-1f;
 inline constexpr char kMachineName[] = "Intellimig 500 with the firmware template's board";
 inline constexpr std::uint32_t kPwmRate_Hz = 100000;
 inline constexpr std::uint32_t kPwmPeriodsPerControlStep = 1;
+// TIM1's ARR, the whole half period nearest to kPwmRate_Hz's.
+inline constexpr std::uint32_t kPwmHalfPeriodCounts = 840;
 inline constexpr float kConverterDutyMin = 0x0p+0f;
 inline constexpr float kConverterDutyMax = 0x1p-1f;
 inline constexpr float kCurrentA_per_count = 0x1.333334p-3f;

@@ -66,11 +66,26 @@ TEST(MachineDescription, StepsTheControllerOnceEveryWholeNumberOfPwmPeriods) {
   EXPECT_THAT(ErrorReading(json), HasSubstr("whole multiple"));
 }
 
-TEST(MachineDescription, RefusesAPwmRateWithoutAWholeNumberOfTimerClocks) {
+TEST(MachineDescription, TimesAnyPwmRateByTheNearestWholeHalfPeriod) {
   nlohmann::json json = PaperMachineJson();
-  json["control_rate_Hz"] = 30001;
-  json["converter"]["pwm_rate_Hz"] = 30001;
-  EXPECT_THAT(ErrorReading(json), HasSubstr("timer clocks"));
+  json["control_rate_Hz"] = 45000;
+  json["converter"]["pwm_rate_Hz"] = 45000;  // 168 MHz / 90 kHz = 1866.67 clocks
+  const MachineDescription at_45kHz = Read(json);
+  EXPECT_EQ(at_45kHz.pwm_half_period_counts(), 1867u);
+  EXPECT_DOUBLE_EQ(at_45kHz.timed_pwm_rate_Hz(), 168e6 / (2 * 1867.0));  // 44 991.97 Hz
+  EXPECT_DOUBLE_EQ(at_45kHz.timed_control_rate_Hz(), at_45kHz.timed_pwm_rate_Hz());
+  // Every rate the reader accepts is timed within its 0.5 %: the worst
+  // rounding, half a clock in the shortest half period (500 kHz, 168).
+  for (double rate_Hz = 10e3; rate_Hz <= 500e3; rate_Hz += 997) {
+    json["control_rate_Hz"] = std::min(rate_Hz, 200e3);
+    json["converter"]["pwm_rate_Hz"] = rate_Hz <= 200e3 ? rate_Hz : 2 * std::min(rate_Hz, 200e3);
+    if (json["converter"]["pwm_rate_Hz"].get<double>() > 500e3) continue;
+    const MachineDescription m = Read(json);
+    EXPECT_LE(std::abs(m.timed_pwm_rate_Hz() / m.pwm_rate_Hz - 1), 0.5 / 168 + 1e-12) << rate_Hz;
+  }
+  json["control_rate_Hz"] = 30000.5;
+  json["converter"]["pwm_rate_Hz"] = 30000.5;
+  EXPECT_THAT(ErrorReading(json), HasSubstr("whole hertz"));
 }
 
 TEST(MachineDescription, RefusesATripTheCurrentAdcCannotMeasure) {

@@ -1,5 +1,6 @@
 #include "gmaw/pipeline/pipeline.h"
 
+#include <algorithm>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -226,6 +227,34 @@ TEST(PipelineMachine, KnownValuesThatContradictTheMachineAreBadInputBeforeAnySte
   EXPECT_THROW(RunPipeline(options, progress), InputError);
   EXPECT_EQ(progress.str(), "");
   earlier.ExpectUntouched();
+}
+
+// 168 MHz / (2 x 90 kHz) = 933.3 timer clocks: TIM1 runs the nearest
+// whole half period, and the firmware built for it says so; the closed-loop
+// log follows the control rate (50 kHz does not divide 90 kHz).
+TEST(PipelineMachine, BuildsTheFirmwareForAPwmRateThatIsNoWholeNumberOfTimerClocks) {
+  ScratchDir scratch;
+  const EarlierRun earlier(scratch.path());
+  nlohmann::json machine =
+      nlohmann::json::parse(ReadFile((kSourceDir / "data" / "machine-paper.json").string()));
+  machine["control_rate_Hz"] = 90000;
+  machine["converter"]["pwm_rate_Hz"] = 90000;
+  WriteText(scratch.path() / "machine.json", machine.dump(2));
+  nlohmann::json spec =
+      nlohmann::json::parse(ReadFile((kSourceDir / "data" / "spec-paper.json").string()));
+  spec["control_rate_Hz"] = 90000;
+  WriteText(scratch.path() / "spec.json", spec.dump(2));
+  PipelineOptions options = earlier.Options((kSourceDir / "data" / "openloop-paper.csv").string());
+  options.machine_path = (scratch.path() / "machine.json").string();
+  options.spec_path = (scratch.path() / "spec.json").string();
+  std::ostringstream progress;
+  const PipelineSummary summary = RunPipeline(options, progress);
+  ASSERT_TRUE(summary.ok()) << progress.str();
+  const std::string header = ReadFile(GainTableHeaderPath(earlier.firmware.string()));
+  EXPECT_THAT(header, ::testing::HasSubstr("kPwmHalfPeriodCounts = 933;"));
+  EXPECT_THAT(header, ::testing::HasSubstr("TIM1 ARR 933: PWM at 90032.1"));
+  const WeldLog closed_loop = ReadWeldLog((earlier.output / "closedloop-sim.csv").string());
+  EXPECT_NEAR(closed_loop.rate_Hz, 90000, 1e-6 * 90000);
 }
 
 TEST(PipelineMachine, GivesTheSourcesLAndRLWhenNoKnownValuesAre) {

@@ -93,13 +93,13 @@ std::string GainTableRefusal(const GainTableSource& source, const MachineDescrip
            machine.name + ")";
   }
   const std::uint64_t pwm_Hz = static_cast<std::uint64_t>(machine.pwm_rate_Hz);
-  const std::uint64_t period_clocks = 2ull * pwm_Hz;
-  if (pwm_Hz == 0 || static_cast<double>(pwm_Hz) != machine.pwm_rate_Hz ||
-      machine.pwm_timer_clock_Hz % period_clocks != 0 ||
-      machine.pwm_timer_clock_Hz / period_clocks > 0xFFFF ||
-      machine.pwm_timer_clock_Hz / period_clocks < 2) {
+  const std::uint32_t arr = pwm_Hz == 0 ? 0 : machine.pwm_half_period_counts();
+  if (pwm_Hz == 0 || static_cast<double>(pwm_Hz) != machine.pwm_rate_Hz || arr > 0xFFFF ||
+      arr < 2 ||
+      !(std::abs(machine.timed_pwm_rate_Hz() / machine.pwm_rate_Hz - 1.0) <=
+        kMachineRanges.pwm_rate_rounding_max)) {
     return "a PWM rate of " + Decimal(machine.pwm_rate_Hz) +
-           " Hz is not a whole centre-aligned PWM period of the " +
+           " Hz is not within 0.5 % of a whole centre-aligned PWM period of the " +
            std::to_string(machine.pwm_timer_clock_Hz) + " Hz timer with a 16-bit ARR";
   }
   const double duty_min = source.controller.e_w_min_V / machine.full_duty_e_w_V;
@@ -149,6 +149,14 @@ TemplateValues GainTableValues(const GainTableSource& source, const MachineDescr
   values["machine_sha256"] = source.machine ? source.machine_sha256 : "none (the template's board)";
   values["pwm_rate_Hz"] = std::to_string(static_cast<std::uint64_t>(machine.pwm_rate_Hz));
   values["pwm_periods_per_control_step"] = std::to_string(machine.pwm_periods_per_control_step());
+  values["pwm_half_period_counts"] = std::to_string(machine.pwm_half_period_counts());
+  const auto rate_text = [](double rate_Hz) {  // to a millihertz
+    char text[32];
+    std::snprintf(text, sizeof text, "%.9g", rate_Hz);
+    return std::string(text);
+  };
+  values["pwm_timed_rate_Hz"] = rate_text(machine.timed_pwm_rate_Hz());
+  values["control_timed_rate_Hz"] = rate_text(machine.timed_control_rate_Hz());
   PutFloat(values, "converter_duty_min", static_cast<float>(machine.duty_min));
   PutFloat(values, "converter_duty_max", static_cast<float>(machine.duty_max));
   PutFloat(values, "i_w_A_per_count", static_cast<float>(machine.i_w.per_count));

@@ -374,6 +374,10 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
              closed_loop.duration_s = options.closed_loop_duration_s;
              closed_loop.seed = options.seed;
              closed_loop.transfer = transfer;
+             // Every control step's samples, or every so many's (E_W their
+             // mean) where the loop is faster than the default log.
+             closed_loop.log_rate_Hz = ClosedLoopLogRate_Hz(
+                 run.design->controller.control_rate_Hz, closed_loop.log_rate_Hz);
              run.closed_loop = SimulateClosedLoop(model, run.design->controller, closed_loop);
              run.closed_loop->log.path = "closedloop-sim.csv";
              WriteWeldLog(staging.File("closedloop-sim.csv"), run.closed_loop->log);

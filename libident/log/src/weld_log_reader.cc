@@ -472,7 +472,7 @@ class Parser {
            "only " + std::to_string(samples_) + " sample(s): a weld log needs at least two");
     }
     if (rebuild_time_) RebuildTime();
-    if (std::isfinite(options_.constant_source_voltage_V)) {
+    if (std::isfinite(options_.constant_source_voltage_V) && options_.keep_source_voltage) {
       log_.e_w_V.assign(samples_, options_.constant_source_voltage_V);
     }
     MeasureSampling();
@@ -771,6 +771,8 @@ class Parser {
                  info.flag_key + "=" + UnitNameOf(unit_given->second, info.si_unit) +
                  " says otherwise: drop --units " + info.flag_key + ", or correct it");
       }
+      // Recognised and checked, but not stored: 4 bytes a sample saved.
+      if (info.signal == LogSignal::kSourceVoltage && !options_.keep_source_voltage) continue;
       KeptColumn kept;
       kept.signal = &info;
       kept.field = matches[0];

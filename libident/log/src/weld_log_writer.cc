@@ -1,6 +1,7 @@
 // The weld-log writer: gmaw's own dialect of the CSV, in which every number
-// is the shortest text that reads back to the same double, so a log
-// survives a write and a read bit for bit.
+// is the shortest text that reads back to what the log keeps (a signal's
+// float32, a time to TimeColumn::kTimeResolution of its step), so a log
+// survives a write and a read.
 
 #include <algorithm>
 #include <charconv>

@@ -322,8 +322,10 @@ std::vector<WeldMetrics> MeasureWeldLogs(const std::vector<std::string>& paths,
                                          const LogReadOptions& read,
                                          const SegmentationOptions& segmentation) {
   std::vector<WeldMetrics> metrics;
+  LogReadOptions measuring = read;
+  measuring.keep_source_voltage = false;  // the measures are of i_W and u_arc only
   for (const std::string& path : paths) {
-    metrics.push_back(ComputeWeldMetrics(ReadWeldLog(path, read), segmentation));
+    metrics.push_back(ComputeWeldMetrics(ReadWeldLog(path, measuring), segmentation));
     RefuseUntrustworthyMeasures(metrics.back());
   }
   return metrics;

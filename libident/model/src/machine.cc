@@ -74,12 +74,19 @@ MachineDescription ReadMachineDescription(const JsonNode& root) {
                     "the controller steps once every so many PWM periods",
                     machine.pwm_rate_Hz, r.pwm_periods_per_step_max, machine.control_rate_Hz));
   }
-  // Centre-aligned PWM: one period is 2 ARR timer clocks.
+  if (machine.pwm_rate_Hz != std::round(machine.pwm_rate_Hz)) {
+    pwm.Fail(Format("%.9g Hz: the PWM rate is given in whole hertz", machine.pwm_rate_Hz));
+  }
+  // Centre-aligned PWM: one period is 2 ARR timer clocks, the nearest
+  // whole number to the rate asked.
   const double arr = machine.pwm_timer_clock_Hz / (2.0 * machine.pwm_rate_Hz);
-  if (std::fabs(arr - std::round(arr)) > 1e-9 * arr || arr >= 65536 || arr < 2) {
-    pwm.Fail(Format("%g Hz needs a half period of %g timer clocks at %g Hz: it must be a whole "
-                    "number in [2, 65535] (centre-aligned PWM, 16-bit ARR)",
-                    machine.pwm_rate_Hz, arr, machine.pwm_timer_clock_Hz));
+  const double rounding = std::fabs(machine.timed_pwm_rate_Hz() / machine.pwm_rate_Hz - 1.0);
+  if (std::round(arr) >= 65536 || std::round(arr) < 2 || !(rounding <= r.pwm_rate_rounding_max)) {
+    pwm.Fail(Format("%g Hz needs a half period of %g timer clocks at %g Hz: the nearest whole "
+                    "number in [2, 65535] (centre-aligned PWM, 16-bit ARR) must give it within "
+                    "%g %%",
+                    machine.pwm_rate_Hz, arr, machine.pwm_timer_clock_Hz,
+                    100 * r.pwm_rate_rounding_max));
   }
 
   const JsonNode adc = root.At("adc");

@@ -95,6 +95,11 @@ struct ClosedLoopOptions {
   // used (the ADC runs at the controller's rate).
   AcquisitionOptions acquisition;
   double log_rate_Hz = 50000;  // the paper's 50 kHz; must divide the control rate
+  // The *ToFiles runs below, which learn the control rate from the design:
+  // take log_rate_Hz as a wish, logged at ClosedLoopLogRate_Hz of it (a
+  // tool whose user gave no rate: every step at 90 kHz, every second at
+  // 100 kHz).
+  bool log_rate_follows_control = false;
   // Plant and transfer steps per control period: the plant is exact for
   // any step under the hold, the finer steps serve the transfer's
   // integrals and the peak current between samples.

@@ -52,6 +52,10 @@ struct LogReadOptions {
   bool require_source_voltage = false;  // gmaw-ident needs E_W
   bool require_current = true;
   bool require_joint_voltage = true;
+  // Whether an E_W column is stored (false: it is recognised, as any
+  // column the header names, but e_w_V stays empty): a tool that measures
+  // the weld, not the source, keeps 8 bytes a sample instead of 12.
+  bool keep_source_voltage = true;
 
   // --rate-Hz: the sample rate, in [1 kHz, 10 MHz]; 0 when not given.
   // Time is then t_k = t_0 + k / rate (t_0 the time column's first value,
@@ -163,7 +167,9 @@ class WeldLogStreamReader {
 
 // Writes a log in gmaw's own format: metadata as `# key: value`, header
 // `t_s,e_w_V,i_w_A,u_arc_V` (columns that are empty are left out), `,`
-// delimiter, shortest round-trip numbers, `\n` line ends; atomically.
+// delimiter, shortest round-trip numbers (of the float32 a signal is kept
+// in; a time to TimeColumn::kTimeResolution of its step), `\n` line ends;
+// atomically, streamed.
 // The same log gives the same bytes.
 std::string FormatWeldLog(const WeldLog& log);
 void WriteWeldLog(const std::string& path, const WeldLog& log);

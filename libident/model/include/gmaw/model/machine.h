@@ -18,6 +18,7 @@
 // full scale must reach past the overcurrent trip (a trip the ADC cannot
 // measure never fires).
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -53,14 +54,32 @@ struct MachineDescription {
   std::uint32_t pwm_periods_per_control_step() const {
     return static_cast<std::uint32_t>(pwm_rate_Hz / control_rate_Hz + 0.5);
   }
+  // TIM1's ARR: the whole number of timer clocks nearest to half a PWM
+  // period (centre-aligned: a period is 2 ARR clocks). 168 MHz is seldom a
+  // whole number of periods (45 kHz: 1866.7 clocks, ARR 1867), so the
+  // firmware runs at the rates it gives, within kMachineRanges'
+  // pwm_rate_rounding_max of those asked; the gains are designed and
+  // verified at control_rate_Hz, and the loop's times scale by the same
+  // fraction (0.018 % at 45 kHz).
+  std::uint32_t pwm_half_period_counts() const {
+    return static_cast<std::uint32_t>(
+        std::llround(static_cast<double>(pwm_timer_clock_Hz) / (2.0 * pwm_rate_Hz)));
+  }
+  double timed_pwm_rate_Hz() const {
+    return static_cast<double>(pwm_timer_clock_Hz) / (2.0 * pwm_half_period_counts());
+  }
+  double timed_control_rate_Hz() const {
+    return timed_pwm_rate_Hz() / pwm_periods_per_control_step();
+  }
 };
 
 // The ranges machine.json accepts (INTERFACES.md):
 //   full_duty_e_w_V [1, 1000] V; duty limits in [0, 1], min < max;
 //   control_rate_Hz [10e3, 200e3] Hz; pwm_rate_Hz a whole multiple (1..16)
-//   of it, at most 500 kHz, and a whole number of timer clocks per half
-//   period of the 168 MHz timer (centre-aligned: 2 ARR clocks per
-//   period, ARR < 2^16);
+//   of it, in whole hertz, at most 500 kHz; the 168 MHz timer runs it at
+//   the nearest whole number of clocks per half period (centre-aligned: 2
+//   ARR clocks per period, 2 <= ARR < 2^16), within 0.5 % of the rate
+//   asked (the rounding is at most 0.3 %, at 500 kHz);
 //   A_per_count [1e-3, 10] A;
 //   V_per_count [1e-4, 1] V; offsets [0, 4095] counts;
 //   overcurrent_trip_A [1, 5000] A, within the current ADC's full scale.
@@ -69,6 +88,7 @@ struct MachineRanges {
   double control_rate_min_Hz = 10e3, control_rate_max_Hz = 200e3;
   double pwm_rate_max_Hz = 500e3;
   int pwm_periods_per_step_max = 16;
+  double pwm_rate_rounding_max = 0.005;  // |timed / asked - 1| (TIM1's whole ARR)
   double current_per_count_min_A = 1e-3, current_per_count_max_A = 10.0;
   double voltage_per_count_min_V = 1e-4, voltage_per_count_max_V = 1.0;
   double offset_max_counts = 4095;
