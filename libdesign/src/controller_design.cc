@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -132,6 +133,47 @@ void Finish(ControllerDesign* design, const ControllerDesignOptions& options) {
   design->message = message.str();
 }
 
+
+// How late the noise-free switched loop settles: the worse phase's time
+// over its spec's, a phase where some switch never settles counting as
+// +infinity (1 or less: in time).
+double SwitchedLoopLateness(const ClosedLoopSimulation& clean, const ControlSpec& spec) {
+  double worst = 0;
+  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+    const ClosedLoopPhaseResult& r = clean.results.phase(p);
+    if (r.phases == 0 || r.settled != r.phases || !std::isfinite(r.settling_time_max_s)) {
+      return std::numeric_limits<double>::infinity();
+    }
+    worst = std::max(worst, r.settling_time_max_s / spec.phase(p).settling_time_s);
+  }
+  return worst;
+}
+
+// The retunes missed too: `design`'s message gets the fastest switched-loop
+// settling of the designs tried (`best`, its retunes included), which is
+// what this control rate allows them.
+void NoteFastestSwitchedLoop(const ControlSpec& spec, const ClosedLoopSimulation& best,
+                             std::size_t designs, ControllerDesign* design) {
+  if (SwitchedLoopLateness(best, spec) <= 1) return;  // late for another reason
+  std::ostringstream note;
+  note << "\nat " << spec.control_rate_Hz << " Hz the fastest switched-loop settling of "
+       << designs << " design(s) (for the spec's time and shorter ones) is";
+  const char* separator = "";
+  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+    const ClosedLoopPhaseResult& r = best.results.phase(p);
+    if (SettlesAfterEverySwitch(r, spec.phase(p))) continue;
+    note << separator << " " << FormatMicroseconds(r.settling_time_max_s) << " in the "
+         << PhaseName(p) << " (" << r.settled << " of " << r.phases
+         << " settle; the spec asks " << FormatMicroseconds(spec.phase(p).settling_time_s)
+         << ")";
+    separator = ",";
+  }
+  note << ": the switched loop settles later than the discrete loop's response to the onset "
+          "(the detector's latency, the state the other phase leaves); a higher control rate, "
+          "a shorter switching.gradient_filter_time_s or a longer settling time would meet it";
+  design->message += note.str();
+}
+
 }  // namespace
 
 ClosedLoopOptions DesignClosedLoopOptions() {
@@ -172,6 +214,8 @@ ControllerDesign DesignController(const CircuitModel& model,
   // in the switched loop, designed again for a shorter settling time.
   double target_s[2] = {spec.short_circuit.settling_time_s, spec.arc.settling_time_s};
   ControllerDesign last = design;
+  ClosedLoopSimulation best = *design.noise_free_closed_loop;
+  std::size_t designs = 1;
   for (int retune = 0; retune < kSwitchedLoopRetunes; ++retune) {
     ControllerDesign candidate = last;
     bool retuned = false;
@@ -193,8 +237,14 @@ ControllerDesign DesignController(const CircuitModel& model,
     if (!retuned) break;
     Finish(&candidate, options);
     if (candidate.meets_spec) return candidate;
+    ++designs;
+    if (SwitchedLoopLateness(*candidate.noise_free_closed_loop, spec) <
+        SwitchedLoopLateness(best, spec)) {
+      best = *candidate.noise_free_closed_loop;
+    }
     last = std::move(candidate);
   }
+  NoteFastestSwitchedLoop(spec, best, designs, &design);
   return design;
 }
 

@@ -17,6 +17,7 @@ namespace gmaw {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 // The figures the design is held to: the switched closed loop's dI/dt
 // within 2 % of its target (the paper reached about 5 % on its machine),
@@ -209,6 +210,33 @@ TEST(ControllerDesign, RetunesAPhaseThatSettlesLateOnlyInTheSwitchedLoop) {
             spec.short_circuit.settling_time_s);
   // The arc met the spec the first time: its design is the first one.
   EXPECT_EQ(d.arc.gains.Kp, DesignPhase(PaperModel(), Phase::kArc, spec, options).gains.Kp);
+}
+
+TEST(ControllerDesign, SaysTheFastestSwitchedLoopSettlingItFoundWhenTheRetunesMiss) {
+  // At 40 kHz the short circuit settles in 100 us in the discrete loop and
+  // some 34 us later after a true switch; its retunes settle no sooner.
+  ControlSpec spec = PaperSpec();
+  spec.control_rate_Hz = 40000;
+  ControllerDesignOptions options;
+  options.assess_robustness = false;
+  const ControllerDesign d = DesignController(PaperModel(), spec, options);
+  ASSERT_FALSE(d.meets_spec);
+  ASSERT_TRUE(d.noise_free_closed_loop);
+  const double returned_s = d.noise_free_closed_loop->results.short_circuit.settling_time_max_s;
+  ASSERT_GT(returned_s, spec.short_circuit.settling_time_s);
+  const std::string note = "at 40000 Hz the fastest switched-loop settling of ";
+  const std::size_t at = d.message.find(note);
+  ASSERT_NE(at, std::string::npos) << d.message;
+  // The figure named is the returned design's or a retune's, never above it.
+  const std::string rest = d.message.substr(at);
+  const std::size_t is = rest.find(") is ");
+  ASSERT_NE(is, std::string::npos);
+  const double named_us = std::stod(rest.substr(is + 5));
+  EXPECT_LE(named_us * 1e-6, returned_s * (1 + 1e-3));
+  EXPECT_GT(named_us * 1e-6, spec.short_circuit.settling_time_s);
+  EXPECT_THAT(rest, HasSubstr("in the short circuit (46 of 46 settle; the spec asks 125 us)"));
+  // The arc meets after its switches: it is not named.
+  EXPECT_THAT(rest, Not(HasSubstr("in the arc")));
 }
 
 TEST(ControllerDesign, JudgesThePapersShortCircuitGainsUnstableWithoutThrowing) {

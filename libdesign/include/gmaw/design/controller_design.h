@@ -33,7 +33,10 @@
 // loop, it is designed again for a settling time shorter by the excess
 // (and one sample), judged against the spec as asked, up to
 // kSwitchedLoopRetunes times; the retuned design is taken only if it then
-// meets the whole spec (the method says so), else the first is returned.
+// meets the whole spec (the method says so), else the first is returned,
+// its message naming the fastest switched-loop settling of the designs
+// tried: what the rate allows them (40 kHz on the paper's model: 133.6 us
+// against 125 us).
 //
 // meets_spec: both phases settle in time in the discrete loop, and in the
 // switched closed loop each phase's dI/dt is within `didt_tolerance` of
