@@ -56,10 +56,12 @@ inline int RunTool(CLI::App& app, int argc, char** argv,
   } catch (const UnusableResult& error) {
     std::cerr << tool << ": result not usable: " << error.what() << "\n";
     return kExitUnusableResult;
+  } catch (const OutOfMemory& error) {
+    std::cerr << tool << ": error: " << error.what() << "\n";
+    return kExitFailure;
   } catch (const std::bad_alloc&) {
-    std::cerr << tool << ": error: out of memory: a weld log takes about 12 bytes a sample "
-                         "(8 in gmaw-metrics), a 100 kHz hour 4.3 GB; see INTERFACES.md, "
-                         "\"Memory\"\n";
+    std::cerr << tool << ": error: out of memory (a weld log takes about 12 bytes a sample; "
+                         "INTERFACES.md, \"Memory\")\n";
     return kExitFailure;
   } catch (const std::exception& error) {
     std::cerr << tool << ": internal error: " << error.what() << "\n";

@@ -137,6 +137,29 @@ TEST_F(GmawMetricsRun, TheBuiltToolExitsTwoForAnInvertedCurrentAFifoAndANanThres
   EXPECT_THAT(err, HasSubstr("(0, 100] V"));
 }
 
+// A log too large for the memory the tool may take (an address-space limit
+// stands in for a small machine, and the sample log reads within it): exit
+// 1 naming the file and what its columns take, not a bare std::bad_alloc.
+// The log is sparse: its first rows are a weld's, its 2 GB the size the
+// reader sizes its columns for.
+TEST_F(GmawMetricsRun, ALogBeyondTheMachinesMemoryExitsOneNamingTheFile) {
+  constexpr const char* kAddressSpaceLimit_kB = "400000";
+  std::string head = ReadFile(kSampleLog).substr(0, 65536);
+  head.erase(head.rfind('\n') + 1);
+  const std::string huge = Path("huge.csv");
+  WriteFileAtomically(huge, head);
+  std::filesystem::resize_file(huge, std::uintmax_t{2} << 30);
+  const std::string err_path = Path("err.txt");
+  const auto run = [&](const std::string& log) {
+    return testing::RunShell(std::string("ulimit -v ") + kAddressSpaceLimit_kB + "; '" +
+                             testing::BinDir() + "/gmaw-metrics' '" + log + "' > /dev/null 2> '" +
+                             err_path + "'");
+  };
+  ASSERT_EQ(run(kSampleLog), kExitOk) << ReadFile(err_path);
+  EXPECT_EQ(run(huge), kExitFailure);
+  EXPECT_THAT(ReadFile(err_path), HasSubstr(huge + ": out of memory reading this 2.15 GB log"));
+}
+
 TEST_F(GmawMetricsRun, WritesOneJsonEntryPerLogInOrder) {
   MetricsToolOptions options;
   options.log_paths = {WriteSyntheticLog("first.csv", 1), WriteSyntheticLog("second.csv", 2)};

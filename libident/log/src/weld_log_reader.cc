@@ -1239,8 +1239,11 @@ WeldLog ParseWeldLog(std::string_view text, const std::string& name,
   return reader.Finish();
 }
 
-WeldLog ReadWeldLog(const std::string& path, const LogReadOptions& options) {
-  InputFile file(path);  // refuses a FIFO, a device or a directory without blocking
+namespace {
+
+// ReadWeldLog's reading, once the file is open.
+WeldLog ReadOpenedWeldLog(InputFile& file, const std::string& path,
+                          const LogReadOptions& options) {
   WeldLogStreamReader parser(path, options);
   parser.ExpectBytes(file.size_bytes());
   // Streamed through a buffer that stays in the cache: copying from the
@@ -1266,5 +1269,25 @@ WeldLog ReadWeldLog(const std::string& path, const LogReadOptions& options) {
   }
   return parser.Finish();
 }
+
+}  // namespace
+
+WeldLog ReadWeldLog(const std::string& path, const LogReadOptions& options) {
+  InputFile file(path);  // refuses a FIFO, a device or a directory without blocking
+  try {
+    return ReadOpenedWeldLog(file, path, options);
+  } catch (const std::bad_alloc&) {
+    const double gigabytes = static_cast<double>(file.size_bytes()) / 1e9;
+    char message[400];
+    std::snprintf(message, sizeof message,
+                  ": out of memory reading this %.3g GB log: its columns take about 12 bytes "
+                  "a sample (8 without E_W), about half the file's size for gmaw's own "
+                  "format (INTERFACES.md, \"Memory\"); read it on a machine with more, or "
+                  "split it",
+                  gigabytes);
+    throw OutOfMemory(path + message);
+  }
+}
+
 
 }  // namespace gmaw

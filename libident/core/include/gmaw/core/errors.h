@@ -36,4 +36,11 @@ class UnusableResult : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Input this machine has not the memory for (a weld log of gigabytes):
+// what() names the file, its size and what reading it takes (exit 1).
+class OutOfMemory : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace gmaw
