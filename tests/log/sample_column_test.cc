@@ -84,6 +84,33 @@ TEST(TimeColumn, UniformIsTheClockItNames) {
   EXPECT_EQ(column.census().uniform, 3u);
 }
 
+TEST(TimeColumn, ForEachVisitsEveryTimeInOrderAsIndexingReadsIt) {
+  // A uniform block, a jittered one, one with a gap and an unfinished one.
+  Random random(2718);
+  TimeColumn column;
+  double t = 0;
+  for (std::size_t k = 0; k < 3 * kBlock + 100; ++k) {
+    const double jitter = k >= kBlock && k < 2 * kBlock ? 1e-7 * random.Uniform(-1, 1) : 0.0;
+    t += (k == 2 * kBlock + 10 ? 1e-3 : 1e-5) + jitter;
+    column.push_back(t);
+  }
+  ASSERT_EQ(column.census().uniform, 1u);
+  ASSERT_EQ(column.census().offsets, 1u);
+  ASSERT_EQ(column.census().as_written, 1u);
+  std::size_t visited = 0;
+  column.ForEach([&](std::size_t k, double t_s) {
+    EXPECT_EQ(k, visited++);
+    EXPECT_EQ(t_s, column[k]) << k;
+  });
+  EXPECT_EQ(visited, column.size());
+  std::size_t steps = 0;
+  column.ForEachStep([&](std::size_t k, double step_s) {
+    ++steps;
+    EXPECT_EQ(step_s, column[k + 1] - column[k]) << k;
+  });
+  EXPECT_EQ(steps, column.size() - 1);
+}
+
 TEST(SampleColumn, RoundsToFloat32AndNoFurther) {
   SampleColumn column = {21.1, 137.5, -0.0625};
   EXPECT_EQ(column[0], static_cast<double>(21.1f));

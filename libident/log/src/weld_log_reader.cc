@@ -363,8 +363,7 @@ double MedianStep_s(const TimeColumn& t) {
     const double high = subsample[kSubsample / 2 + kBracket];
     std::size_t below = 0, at_pivot = 0, inside_below_pivot = 0;
     std::vector<double> inside;  // in [low, high], not the pivot
-    for (std::size_t k = 0; k < n; ++k) {
-      const double s = step(k);
+    t.ForEachStep([&](std::size_t, double s) {
       if (s < low) {
         ++below;
       } else if (s == pivot) {
@@ -373,7 +372,7 @@ double MedianStep_s(const TimeColumn& t) {
         inside.push_back(s);
         inside_below_pivot += s < pivot;
       }
-    }
+    });
     if (below <= rank && rank < below + inside.size() + at_pivot) {
       const std::size_t at = rank - below;
       if (at < inside_below_pivot) return select(inside, at);
@@ -387,11 +386,11 @@ double MedianStep_s(const TimeColumn& t) {
   constexpr std::size_t kExactSteps = std::size_t{1} << 22;
   if (n <= kExactSteps) {
     std::vector<double> steps(n);
-    for (std::size_t k = 0; k < n; ++k) steps[k] = step(k);
+    t.ForEachStep([&](std::size_t k, double s) { steps[k] = s; });
     return select(steps, rank);
   }
   std::vector<float> steps(n);
-  for (std::size_t k = 0; k < n; ++k) steps[k] = static_cast<float>(step(k));
+  t.ForEachStep([&](std::size_t k, double s) { steps[k] = static_cast<float>(s); });
   std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(rank), steps.end());
   return steps[rank];
 }
@@ -1085,17 +1084,16 @@ class Parser {
     log_.rate_Hz = 1.0 / log_.sample_time_s;
     double sum = 0, sum_squares = 0;
     std::size_t regular = 0;
-    for (std::size_t k = 0; k + 1 < t.size(); ++k) {
-      const double step = t[k + 1] - t[k];
+    t.ForEachStep([&](std::size_t k, double step) {
       if (step > kGapFactor * log_.sample_time_s) {
         log_.gaps.push_back({k + 1, step});
-        continue;
+        return;
       }
       const double deviation = step - log_.sample_time_s;
       sum += deviation;
       sum_squares += deviation * deviation;
       ++regular;
-    }
+    });
     const double mean = sum / static_cast<double>(regular);
     log_.sample_time_jitter_s =
         std::sqrt(std::max(0.0, sum_squares / static_cast<double>(regular) - mean * mean));

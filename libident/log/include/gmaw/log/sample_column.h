@@ -134,6 +134,32 @@ class TimeColumn {
   }
   double front() const { return (*this)[0]; }
   double back() const { return (*this)[size_ - 1]; }
+  // f(k, t_k) for every sample in order, decoded a block at a time (the
+  // loops over a whole log: a few times faster than operator[]).
+  template <typename F>
+  void ForEach(F f) const {
+    std::size_t k = 0;
+    for (const Block& block : blocks_) {
+      for (std::size_t j = 0; j < kBlockSamples; ++j, ++k) {
+        const double line = block.base_s + static_cast<double>(j) * block.step_s;
+        switch (block.kind) {
+          case Kind::kUniform: f(k, line); break;
+          case Kind::kOffsets: f(k, line + static_cast<double>(offsets_[block.at + j])); break;
+          case Kind::kAsWritten: f(k, written_[block.at + j]); break;
+        }
+      }
+    }
+    for (const double t : pending_) f(k++, t);
+  }
+  // f(k, t_k+1 - t_k) for k = 0 .. size() - 2, in order.
+  template <typename F>
+  void ForEachStep(F f) const {
+    double previous = 0;
+    ForEach([&](std::size_t k, double t) {
+      if (k > 0) f(k - 1, t - previous);
+      previous = t;
+    });
+  }
   void push_back(double t_s) {
     pending_.push_back(t_s);
     ++size_;
