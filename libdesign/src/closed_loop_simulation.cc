@@ -69,6 +69,30 @@ double RelativeError(double value, double target) {
   return target == 0 ? kNaN : (value - target) / std::abs(target);
 }
 
+// The value at rank ceil(q n) - 1 of the sorted values (NaN: none).
+double Percentile(std::vector<double> values, double q) {
+  if (values.empty()) return kNaN;
+  const auto rank = static_cast<std::size_t>(
+      std::max(0.0, std::ceil(q * static_cast<double>(values.size())) - 1.0));
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(rank),
+                   values.end());
+  return values[rank];
+}
+
+// The sample standard deviation of (slope - target) / |target| over the
+// phases (NaN under two, or for a target of 0).
+double RampErrorSd(const std::vector<double>& slopes, double target) {
+  if (slopes.size() < 2 || target == 0) return kNaN;
+  double sum = 0, sum_squares = 0;
+  for (const double slope : slopes) {
+    const double e = (slope - target) / std::abs(target);
+    sum += e;
+    sum_squares += e * e;
+  }
+  const double n = static_cast<double>(slopes.size());
+  return std::sqrt(std::max(0.0, (sum_squares - sum * sum / n) / (n - 1.0)));
+}
+
 // The mean over the `phase` phases of `phases` of the INTERFACES.md ramp
 // slope.
 double MeanRampSlope(const WeldLog& log, const std::vector<PhaseSegment>& phases,
@@ -97,6 +121,11 @@ struct PhaseTally {
   std::vector<double> true_slopes_A_per_s;
   std::vector<double> settling_s;
   std::vector<double> detection_delays_s;
+  // The current about its least-squares line once settled (loop health):
+  // the sum of squares, the samples and the sign changes.
+  double oscillation_sum_squares_A2 = 0;
+  std::size_t oscillation_samples = 0;
+  std::size_t oscillation_sign_changes = 0;
   std::size_t missed = 0;
   std::size_t late = 0;
   std::size_t false_detections = 0;
@@ -152,6 +181,7 @@ class TruePhaseRecorder {
     const std::size_t settled = SettledAt(
         [&](std::size_t j) { return i[j]; }, ramp_end, alpha_A_per_s);
     if (settled < ramp_end) tally->settling_s.push_back(samples_.time_s[settled] - start_s_);
+    AddOscillation(i, ramp_end / 2, ramp_end, tally);
     // A phase whose reference sits at its floor from its first sample (an
     // arc that re-ignites at or below the floor current) has no ramp: it
     // adds nothing to the ensemble of ramps.
@@ -191,6 +221,35 @@ class TruePhaseRecorder {
       }
     }
     return 0;
+  }
+
+  // What is left of the current about its least-squares line over
+  // [from, to), the second half of the ramp, where any loop meant to settle
+  // within the phase has settled: noise-free, a loop that settles on the
+  // ramp leaves nothing but the slow curvature of its last modes, an
+  // oscillating one its oscillation (which also keeps the slope from
+  // settling).
+  static void AddOscillation(const SampleColumn& i, std::size_t from, std::size_t to,
+                             PhaseTally* tally) {
+    constexpr std::size_t kMinSamples = 8;
+    if (to < from + kMinSamples) return;
+    const double n = static_cast<double>(to - from);
+    const double centre = 0.5 * (n - 1.0);
+    double mean = 0, sxy = 0;
+    for (std::size_t j = from; j < to; ++j) mean += i[j];
+    mean /= n;
+    for (std::size_t j = from; j < to; ++j) {
+      sxy += (static_cast<double>(j - from) - centre) * (i[j] - mean);
+    }
+    const double slope = sxy / (n * (n * n - 1.0) / 12.0);
+    double previous = 0;
+    for (std::size_t j = from; j < to; ++j) {
+      const double r = i[j] - mean - slope * (static_cast<double>(j - from) - centre);
+      tally->oscillation_sum_squares_A2 += r * r;
+      if (j > from && (r > 0) != (previous > 0)) ++tally->oscillation_sign_changes;
+      previous = r;
+    }
+    tally->oscillation_samples += to - from;
   }
 
   // The settling of the ensemble's mean ramp, over the samples that at
@@ -466,6 +525,17 @@ void SimulateClosedLoop(WeldPlant& plant, const ControllerConfig& config,
     out.false_detections = tally.false_detections;
     out.detection_delay_mean_s = Mean(tally.detection_delays_s);
     out.detection_delay_max_s = Max(tally.detection_delays_s);
+    out.detection_delay_p95_s = Percentile(tally.detection_delays_s, 0.95);
+    out.ramp_error_sd = RampErrorSd(tally.true_slopes_A_per_s, out.target_didt_A_per_s);
+    if (tally.oscillation_samples > 0) {
+      const double samples = static_cast<double>(tally.oscillation_samples);
+      out.oscillation_rms_A = std::sqrt(tally.oscillation_sum_squares_A2 / samples);
+      out.oscillation_frequency_Hz =
+          0.5 * static_cast<double>(tally.oscillation_sign_changes) * rate_Hz / samples;
+    } else {
+      out.oscillation_rms_A = kNaN;
+      out.oscillation_frequency_Hz = kNaN;
+    }
   }
 }
 
@@ -492,7 +562,11 @@ nlohmann::ordered_json PhaseResultToJson(const ClosedLoopPhaseResult& p) {
                        {"late", p.late},
                        {"false", p.false_detections},
                        {"delay_mean_s", NumberOrNull(p.detection_delay_mean_s)},
+                       {"delay_p95_s", NumberOrNull(p.detection_delay_p95_s)},
                        {"delay_max_s", NumberOrNull(p.detection_delay_max_s)}};
+  json["ramp_error_sd"] = NumberOrNull(p.ramp_error_sd);
+  json["oscillation"] = {{"rms_A", NumberOrNull(p.oscillation_rms_A)},
+                         {"frequency_Hz", NumberOrNull(p.oscillation_frequency_Hz)}};
   return json;
 }
 

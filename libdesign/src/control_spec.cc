@@ -257,9 +257,31 @@ ControlSpec ReadControlSpec(const JsonNode& root) {
                                    "reignition_voltage_samples", "max_short_circuit_s",
                                    "trip_current_A"});
   }
+  if (const auto health = root.Find("loop_health")) {
+    LoopHealthSpec& h = spec.loop_health;
+    if (const auto spread = health->Find("ramp_error_spread_max")) {
+      h.ramp_error_spread_max = spread->PositiveNumber();
+      NumberInRange(*spread, 0, kSpecRanges.ramp_error_spread_max_max, "");
+    }
+    if (const auto rms = FindSi(*health, "oscillation_rms_max_A")) {
+      h.oscillation_rms_max_A = rms->PositiveNumber();
+      NumberInRange(*rms, 0, kSpecRanges.oscillation_rms_max_max_A, "A");
+    }
+    if (const auto fraction = health->Find("e_w_limit_fraction_max")) {
+      h.e_w_limit_fraction_max = fraction->NonNegativeNumber();
+      NumberInRange(*fraction, 0, 1, "");
+    }
+    if (const auto latency = FindSi(*health, "detection_latency_max_s")) {
+      h.detection_latency_max_s = latency->PositiveNumber();
+      NumberInRange(*latency, kSpecRanges.detection_latency_max_min_s,
+                    kSpecRanges.detection_latency_max_max_s, "s");
+    }
+    RejectUnknownKeys(*health, {"ramp_error_spread_max", "oscillation_rms_max_A",
+                                "e_w_limit_fraction_max", "detection_latency_max_s"});
+  }
   RejectUnknownKeys(root, {"schema", "description", "control_rate_Hz",
                            "computation_delay_samples", "e_w_limits_V", "short_circuit", "arc",
-                           "switching"});
+                           "switching", "loop_health"});
   spec.Validate();
   return spec;
 }
@@ -297,6 +319,11 @@ nlohmann::ordered_json ControlSpecToJson(const ControlSpec& spec) {
   switching["reignition_voltage_samples"] = spec.switching.reignition_voltage_samples;
   switching["max_short_circuit_s"] = spec.switching.max_short_circuit_s;
   switching["trip_current_A"] = spec.switching.trip_current_A;
+  auto& health = json["loop_health"];
+  health["ramp_error_spread_max"] = spec.loop_health.ramp_error_spread_max;
+  health["oscillation_rms_max_A"] = spec.loop_health.oscillation_rms_max_A;
+  health["e_w_limit_fraction_max"] = spec.loop_health.e_w_limit_fraction_max;
+  health["detection_latency_max_s"] = spec.loop_health.detection_latency_max_s;
   return json;
 }
 
@@ -312,7 +339,10 @@ std::string ExampleControlSpecJson() {
       "give. Per phase: settling_time_s within settling_band (a fraction of the step) after "
       "a switch, the current's ramp_A_per_s to track (positive in the short circuit, negative "
       "in the arc), the arc's floor_current_A. switching: the phase detector's joint-voltage "
-      "threshold (gradient_filter_time_s and the gradient thresholds may be given too).";
+      "threshold (gradient_filter_time_s and the gradient thresholds may be given too). "
+      "loop_health (optional, these are the defaults): the switched loop's ramp-error spread "
+      "over phases, its noise-free residual oscillation in A rms, the share of steps with E_W "
+      "at a limit, the phase detector's latency.";
   example["control_rate_Hz"] = 100000;
   example["computation_delay_samples"] = 1;
   example["e_w_limits_V"] = {0, 100};
@@ -323,6 +353,11 @@ std::string ExampleControlSpecJson() {
                     {"ramp_A_per_s", -20000},
                     {"floor_current_A", 130}};
   example["switching"] = {{"u_arc_threshold_V", 14.4}};
+  const LoopHealthSpec health;
+  example["loop_health"] = {{"ramp_error_spread_max", health.ramp_error_spread_max},
+                            {"oscillation_rms_max_A", health.oscillation_rms_max_A},
+                            {"e_w_limit_fraction_max", health.e_w_limit_fraction_max},
+                            {"detection_latency_max_s", health.detection_latency_max_s}};
   return example.dump(2) + "\n";
 }
 

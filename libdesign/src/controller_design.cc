@@ -60,6 +60,46 @@ std::string DetectorAdvice(const ControlSpec& spec, Phase phase) {
   return advice.str();
 }
 
+// One phase's loop health (spec.json's loop_health) in words, clearing
+// *meets where a bound is missed: the ramp error's spread over phases
+// (with noise), the residual oscillation (without), the detector's
+// latency (the worse of the two runs).
+std::string LoopHealth(const ControlSpec& spec, Phase p, const ClosedLoopPhaseResult& noisy,
+                       const ClosedLoopPhaseResult& clean, bool* meets) {
+  const LoopHealthSpec& h = spec.loop_health;
+  std::ostringstream text;
+  text.precision(4);
+  const bool spread_ok = !(noisy.ramp_error_sd > h.ramp_error_spread_max);
+  text << "ramp error spread " << noisy.ramp_error_sd * 100 << " % over "
+       << noisy.phases << " phases (" << (spread_ok ? "at most " : "more than ")
+       << h.ramp_error_spread_max * 100 << " %)";
+  const bool oscillation_ok = !(clean.oscillation_rms_A > h.oscillation_rms_max_A);
+  text << ", residual oscillation " << clean.oscillation_rms_A << " A rms";
+  // (The frequency of a residual far below the bound is that of rounding.)
+  if (clean.oscillation_rms_A >= 0.1 * h.oscillation_rms_max_A) {
+    text << " at " << clean.oscillation_frequency_Hz << " Hz";
+  }
+  text << " without noise ("
+       << (oscillation_ok ? "at most " : "more than ") << h.oscillation_rms_max_A << " A)";
+  const double latency_max_s = std::max(noisy.detection_delay_max_s, clean.detection_delay_max_s);
+  const bool latency_ok = !(latency_max_s > h.detection_latency_max_s);
+  text << ", detector latency " << FormatMicroseconds(noisy.detection_delay_p95_s)
+       << " (95 %), at most " << FormatMicroseconds(latency_max_s) << " ("
+       << (latency_ok ? "within " : "beyond ") << FormatMicroseconds(h.detection_latency_max_s)
+       << ")";
+  if (!oscillation_ok) {
+    text << ": the " << PhaseName(p)
+         << " loop oscillates; a lower Kp or a longer settling time gives it margin";
+  } else if (!spread_ok) {
+    text << ": the ramps differ from phase to phase; a lower Kp feeds back less noise";
+  } else if (!latency_ok) {
+    text << ": the detector enters the " << PhaseName(p)
+         << " late; a shorter switching.gradient_filter_time_s or a higher control rate";
+  }
+  *meets = *meets && spread_ok && oscillation_ok && latency_ok;
+  return text.str();
+}
+
 void Finish(ControllerDesign* design, const ControllerDesignOptions& options) {
   const SwitchedPidGains gains = design->gains();
   design->controller = MakeControllerConfig(gains, design->spec);
@@ -108,7 +148,18 @@ void Finish(ControllerDesign* design, const ControllerDesignOptions& options) {
         message << "; the detector missed " << std::max(phase.missed, clean.missed) << " "
                 << PhaseName(p) << " onsets: " << DetectorAdvice(design->spec, p);
       }
+      const std::string health = LoopHealth(design->spec, p, phase, clean, &meets);
+      message << "\nloop health, " << PhaseName(p) << ": " << health;
     }
+    const ClosedLoopResults& r = design->closed_loop->results;
+    const double limit_max = design->spec.loop_health.e_w_limit_fraction_max;
+    const bool within_limits = r.fraction_at_limits <= limit_max;
+    meets = meets && within_limits;
+    message << "\nloop health: E_W at its limits " << r.fraction_at_limits * 100
+            << " % of the steps (" << (within_limits ? "at most " : "more than ")
+            << limit_max * 100 << " %)"
+            << (within_limits ? "" : ": the loop leans on the converter's limits; lower the "
+                                     "gains or widen e_w_limits_V");
   }
   if (design->robustness) {
     const RobustnessResult& r = *design->robustness;

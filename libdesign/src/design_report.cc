@@ -500,6 +500,27 @@ HtmlReport DesignReport(const ControllerDesign& design, const DesignSources& sou
                     rows,
                     "time at the E_W limits " + Fixed(r.fraction_at_limits * 100) +
                         " % of the steps; peak current " + Fixed(r.peak_current_A) + " A");
+    const LoopHealthSpec& h = design.spec.loop_health;
+    std::vector<std::vector<std::string>> health;
+    for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+      const ClosedLoopPhaseResult& ph = r.phase(p);
+      const ClosedLoopPhaseResult& clean = design.noise_free_closed_loop->results.phase(p);
+      health.push_back({PhaseName(p), Fixed(ph.ramp_error_sd * 100),
+                        Fixed(clean.oscillation_rms_A, 3),
+                        clean.oscillation_rms_A >= 0.1 * h.oscillation_rms_max_A
+                            ? Fixed(clean.oscillation_frequency_Hz, 0)
+                            : std::string("-"),
+                        Us(ph.detection_delay_p95_s),
+                        Us(std::max(ph.detection_delay_max_s, clean.detection_delay_max_s))});
+    }
+    report.AddTable({"phase", "ramp error spread (%)", "oscillation, no noise (A rms)",
+                     "its frequency (Hz)", "detector latency, 95 %", "detector latency, max"},
+                    health,
+                    "loop health, against the spec's loop_health: spread at most " +
+                        Fixed(h.ramp_error_spread_max * 100) + " %, oscillation at most " +
+                        Fixed(h.oscillation_rms_max_A, 3) + " A rms, latency at most " +
+                        Us(h.detection_latency_max_s) + ", E_W at its limits at most " +
+                        Fixed(h.e_w_limit_fraction_max * 100) + " % of the steps");
     report.AddFigure(ClosedLoopTraceFigure(design),
                      "E_W, I_W and U_arc over a few cycles (cf. the paper's figure 35)");
   }

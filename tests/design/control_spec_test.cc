@@ -87,6 +87,36 @@ TEST(ControlSpec, RefusesStepBoundsOutsideTheirRangesNamingThePath) {
   EXPECT_THAT(SpecErrorOf(with(R"("overshoot_maximum": 0.1)")), HasSubstr("overshoot_max"));
 }
 
+TEST(ControlSpec, ReadsTheLoopHealthBoundsOrTheirDefaultsAndRefusesOthers) {
+  const ControlSpec defaults = ParseSpec(kMinimal);
+  const LoopHealthSpec documented;
+  EXPECT_EQ(defaults.loop_health.ramp_error_spread_max, documented.ramp_error_spread_max);
+  EXPECT_EQ(defaults.loop_health.detection_latency_max_s, 100e-6);
+  const auto with = [](const std::string& health) {
+    return R"({ "schema": "gmaw-spec/1",
+      "short_circuit": { "settling_time_s": 125e-6, "ramp_A_per_s": 60000 },
+      "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": -20000 },
+      "loop_health": { )" + health + " } }";
+  };
+  const ControlSpec asked = ParseSpec(with(R"("ramp_error_spread_max": 0.02,
+      "oscillation_rms_max_A": 0.5, "e_w_limit_fraction_max": 0, "detection_latency_max_s": 60e-6)"));
+  EXPECT_EQ(asked.loop_health.ramp_error_spread_max, 0.02);
+  EXPECT_EQ(asked.loop_health.oscillation_rms_max_A, 0.5);
+  EXPECT_EQ(asked.loop_health.e_w_limit_fraction_max, 0);
+  EXPECT_DOUBLE_EQ(asked.loop_health.detection_latency_max_s, 60e-6);
+  const nlohmann::ordered_json json = ControlSpecToJson(asked);
+  EXPECT_EQ(ParseSpec(json.dump()).loop_health.oscillation_rms_max_A, 0.5);
+  EXPECT_THAT(SpecErrorOf(with(R"("ramp_error_spread_max": 0)")),
+              HasSubstr("$.loop_health.ramp_error_spread_max"));
+  EXPECT_THAT(SpecErrorOf(with(R"("e_w_limit_fraction_max": 1.5)")),
+              HasSubstr("$.loop_health.e_w_limit_fraction_max"));
+  EXPECT_THAT(SpecErrorOf(with(R"("detection_latency_max_s": 1)")),
+              HasSubstr("$.loop_health.detection_latency_max_s"));
+  EXPECT_THAT(SpecErrorOf(with(R"("oscillation_max_A": 1)")), HasSubstr("oscillation_rms_max_A"));
+  EXPECT_THAT(SpecErrorOf(with(R"("detection_latency_max_us": 60)")),
+              HasSubstr("takes SI units: expected \"detection_latency_max_s\""));
+}
+
 TEST(ControlSpec, OmittedKeysTakeTheDocumentedDefaults) {
   const ControlSpec spec = ParseSpec(kMinimal);
   EXPECT_EQ(spec.control_rate_Hz, 100000);

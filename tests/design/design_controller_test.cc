@@ -239,6 +239,49 @@ TEST(ControllerDesign, SaysTheFastestSwitchedLoopSettlingItFoundWhenTheRetunesMi
   EXPECT_THAT(rest, Not(HasSubstr("in the arc")));
 }
 
+TEST(ControllerDesign, JudgesTheSwitchedLoopsHealthAgainstTheSpecsBounds) {
+  ControllerDesignOptions options;
+  options.assess_robustness = false;
+  const ControllerDesign paper = DesignController(PaperModel(), PaperSpec(), options);
+  ASSERT_TRUE(paper.meets_spec) << paper.message;
+  ASSERT_TRUE(paper.closed_loop && paper.noise_free_closed_loop);
+  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+    const ClosedLoopPhaseResult& clean = paper.noise_free_closed_loop->results.phase(p);
+    // A loop that settles on its ramp leaves, noise-free, a residual far
+    // under the 2 A of the current's noise.
+    EXPECT_LT(clean.oscillation_rms_A, 0.1) << PhaseName(p);
+    EXPECT_LT(paper.closed_loop->results.phase(p).ramp_error_sd, 0.05) << PhaseName(p);
+  }
+  EXPECT_THAT(paper.message, HasSubstr("loop health, short circuit: ramp error spread"));
+  // The same gains judged against a detector latency no loop can give.
+  ControlSpec strict = PaperSpec();
+  strict.loop_health.detection_latency_max_s = 1e-6;
+  const ControllerDesign late = EvaluateController(PaperModel(), strict, paper.gains(), options);
+  EXPECT_FALSE(late.meets_spec);
+  EXPECT_THAT(late.message, HasSubstr("(beyond 1 us): the detector enters the short circuit late"));
+  ControlSpec no_limits = PaperSpec();
+  no_limits.loop_health.e_w_limit_fraction_max = 0;
+  const ControllerDesign leaning =
+      EvaluateController(PaperModel(), no_limits, paper.gains(), options);
+  ASSERT_GT(leaning.closed_loop->results.fraction_at_limits, 0);
+  EXPECT_FALSE(leaning.meets_spec);
+  EXPECT_THAT(leaning.message, HasSubstr("the loop leans on the converter's limits"));
+}
+
+TEST(ControllerDesign, NamesTheOscillationOfALoopWithoutMargin) {
+  // The paper's own short-circuit gains are unstable at 100 kHz with the
+  // computation delay: the switched loop rings against E_W's limits.
+  const SwitchedPidGains gains = ReadGainsFile(GMAW_SOURCE_DIR "/data/gains-paper-5pct.json");
+  ControllerDesignOptions options;
+  options.assess_robustness = false;
+  const ControllerDesign d = EvaluateController(PaperModel(), PaperSpec(), gains, options);
+  ASSERT_TRUE(d.noise_free_closed_loop);
+  EXPECT_GT(d.noise_free_closed_loop->results.short_circuit.oscillation_rms_A,
+            PaperSpec().loop_health.oscillation_rms_max_A);
+  EXPECT_FALSE(d.meets_spec);
+  EXPECT_THAT(d.message, HasSubstr("the short circuit loop oscillates"));
+}
+
 TEST(ControllerDesign, JudgesThePapersShortCircuitGainsUnstableWithoutThrowing) {
   const SwitchedPidGains paper = ReadGainsFile(GMAW_SOURCE_DIR "/data/gains-paper-5pct.json");
   const PhaseDesign d =

@@ -136,8 +136,17 @@ struct ClosedLoopPhaseResult {
   std::size_t missed = 0;
   std::size_t late = 0;
   double detection_delay_mean_s = 0;  // over the detected ones (NaN: none)
+  double detection_delay_p95_s = 0;  // the 95th percentile
   double detection_delay_max_s = 0;
   std::size_t false_detections = 0;  // entries into this phase, none true
+  // Loop health. The spread over phases of each phase's ramp error,
+  // (true slope - target) / |target| (its standard deviation; NaN under
+  // two phases). The residual oscillation: the true current about its
+  // least-squares line over the second half of each ramp, pooled: its rms
+  // and its frequency from the sign changes (NaN: no ramp of 16 samples).
+  double ramp_error_sd = 0;
+  double oscillation_rms_A = 0;
+  double oscillation_frequency_Hz = 0;
 };
 
 struct ClosedLoopResults {

@@ -99,6 +99,10 @@ struct ControlSpecRanges {
   long long reignition_voltage_samples_max = 64;
   double max_short_circuit_max_s = 1;
   double trip_current_max_A = 10000;
+  double ramp_error_spread_max_max = 1;
+  double oscillation_rms_max_max_A = 1000;
+  double detection_latency_max_min_s = 1e-6;
+  double detection_latency_max_max_s = 0.1;
 };
 inline constexpr ControlSpecRanges kSpecRanges{};
 
@@ -122,6 +126,29 @@ struct SwitchingSpec {
   double trip_current_A = 800;         // I_trip, 0: off
 };
 
+// Loop health in the switched closed loop (closed_loop_simulation.h), each
+// phase judged by each bound, meets_spec covering them all:
+//   ramp_error_spread_max    the ramp error's spread over the phases (its sd,
+//                            with the acquisition's noise): 5 %, the
+//                            settling band, so that no phase's ramp is off
+//                            by much more than the band while the mean is in;
+//   oscillation_rms_max_A    the current's rms about its straight line over
+//                            the second half of each ramp, noise-free: 1 A,
+//                            under the 2 A rms of the current's measurement
+//                            noise, so that an oscillation the welder's scope
+//                            would show is a miss;
+//   e_w_limit_fraction_max   the share of control steps with E_W at a limit:
+//                            10 %, a loop that leans on the converter's
+//                            limits no longer controls the current;
+//   detection_latency_max_s  every phase change entered by the detector
+//                            within: 100 us, 4 % of a mean short circuit.
+struct LoopHealthSpec {
+  double ramp_error_spread_max = 0.05;
+  double oscillation_rms_max_A = 1.0;
+  double e_w_limit_fraction_max = 0.10;
+  double detection_latency_max_s = 100e-6;
+};
+
 struct ControlSpec {
   double control_rate_Hz = 100000;
   int computation_delay_samples = 1;
@@ -131,6 +158,7 @@ struct ControlSpec {
   PhaseSpec arc{500e-6, 0.05, -20000};
   double floor_current_A = 0;  // arc reference floor
   SwitchingSpec switching;
+  LoopHealthSpec loop_health;
 
   double sample_time_s() const { return 1.0 / control_rate_Hz; }
   const PhaseSpec& phase(Phase p) const {
