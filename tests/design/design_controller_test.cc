@@ -114,6 +114,30 @@ TEST_F(PaperDesign, CarriesTheTableTheFirmwareBuildsFromItsGains) {
             ControllerConfigToJson(MakeControllerConfig(design().gains(), PaperSpec())));
 }
 
+TEST_F(PaperDesign, JudgesTheSwitchedLoopsHealthAgainstTheSpecsBounds) {
+  ASSERT_TRUE(design().closed_loop && design().noise_free_closed_loop);
+  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+    const ClosedLoopPhaseResult& clean = design().noise_free_closed_loop->results.phase(p);
+    // A loop that settles on its ramp leaves, noise-free, a residual far
+    // under the 2 A of the current's noise.
+    EXPECT_LT(clean.oscillation_rms_A, 0.1) << PhaseName(p);
+    EXPECT_LT(design().closed_loop->results.phase(p).ramp_error_sd, 0.05) << PhaseName(p);
+  }
+  EXPECT_THAT(design().message, HasSubstr("loop health, short circuit: ramp error spread"));
+  // The same gains judged against a detector latency no loop can give and
+  // a converter it may never lean on.
+  ControlSpec strict = PaperSpec();
+  strict.loop_health.detection_latency_max_s = 1e-6;
+  strict.loop_health.e_w_limit_fraction_max = 0;
+  ControllerDesignOptions options;
+  options.assess_robustness = false;
+  const ControllerDesign late = EvaluateController(PaperModel(), strict, design().gains(), options);
+  ASSERT_GT(late.closed_loop->results.fraction_at_limits, 0);
+  EXPECT_FALSE(late.meets_spec);
+  EXPECT_THAT(late.message, HasSubstr("(beyond 1 us): the detector enters the short circuit late"));
+  EXPECT_THAT(late.message, HasSubstr("the loop leans on the converter's limits"));
+}
+
 TEST_F(PaperDesign, JudgesItsOwnGainsAsTheDesignDidWhenEvaluated) {
   for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
     const PhaseDesign evaluated =
@@ -237,35 +261,6 @@ TEST(ControllerDesign, SaysTheFastestSwitchedLoopSettlingItFoundWhenTheRetunesMi
   EXPECT_THAT(rest, HasSubstr("in the short circuit (46 of 46 settle; the spec asks 125 us)"));
   // The arc meets after its switches: it is not named.
   EXPECT_THAT(rest, Not(HasSubstr("in the arc")));
-}
-
-TEST(ControllerDesign, JudgesTheSwitchedLoopsHealthAgainstTheSpecsBounds) {
-  ControllerDesignOptions options;
-  options.assess_robustness = false;
-  const ControllerDesign paper = DesignController(PaperModel(), PaperSpec(), options);
-  ASSERT_TRUE(paper.meets_spec) << paper.message;
-  ASSERT_TRUE(paper.closed_loop && paper.noise_free_closed_loop);
-  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
-    const ClosedLoopPhaseResult& clean = paper.noise_free_closed_loop->results.phase(p);
-    // A loop that settles on its ramp leaves, noise-free, a residual far
-    // under the 2 A of the current's noise.
-    EXPECT_LT(clean.oscillation_rms_A, 0.1) << PhaseName(p);
-    EXPECT_LT(paper.closed_loop->results.phase(p).ramp_error_sd, 0.05) << PhaseName(p);
-  }
-  EXPECT_THAT(paper.message, HasSubstr("loop health, short circuit: ramp error spread"));
-  // The same gains judged against a detector latency no loop can give.
-  ControlSpec strict = PaperSpec();
-  strict.loop_health.detection_latency_max_s = 1e-6;
-  const ControllerDesign late = EvaluateController(PaperModel(), strict, paper.gains(), options);
-  EXPECT_FALSE(late.meets_spec);
-  EXPECT_THAT(late.message, HasSubstr("(beyond 1 us): the detector enters the short circuit late"));
-  ControlSpec no_limits = PaperSpec();
-  no_limits.loop_health.e_w_limit_fraction_max = 0;
-  const ControllerDesign leaning =
-      EvaluateController(PaperModel(), no_limits, paper.gains(), options);
-  ASSERT_GT(leaning.closed_loop->results.fraction_at_limits, 0);
-  EXPECT_FALSE(leaning.meets_spec);
-  EXPECT_THAT(leaning.message, HasSubstr("the loop leans on the converter's limits"));
 }
 
 TEST(ControllerDesign, NamesTheOscillationOfALoopWithoutMargin) {
