@@ -239,6 +239,11 @@ TEST(ControllerDesign, RetunesAPhaseThatSettlesLateOnlyInTheSwitchedLoop) {
 TEST(ControllerDesign, SaysTheFastestSwitchedLoopSettlingItFoundWhenTheRetunesMiss) {
   // At 40 kHz the short circuit settles in 100 us in the discrete loop and
   // some 34 us later after a true switch; its retunes settle no sooner.
+  // (Under the sanitizers the same note's code runs in DesignControlRates'
+  // 20 kHz miss; this figure is the release build's to check.)
+#if defined(GMAW_SANITIZER_BUILD)
+  GTEST_SKIP() << "three designs at 40 kHz: a release-build figure";
+#endif
   ControlSpec spec = PaperSpec();
   spec.control_rate_Hz = 40000;
   ControllerDesignOptions options;

@@ -101,11 +101,12 @@ Outcome Design(const nlohmann::json& spec_json, std::string* detail) {
 // sanitizer stage, which looks for memory and undefined-behaviour faults
 // rather than for a rate or spec that misses, takes the first sixth of the
 // same seeded draws, and of the rates those that take the log's every
-// path (the log at the control rate below 50 kHz, a rate 50 kHz does not
-// divide, a log every 4th period).
+// path (45 kHz: the log at the control rate below 50 kHz, which 50 kHz
+// does not divide; 200 kHz: a log every 4th period); a rate that misses
+// and retunes is the next test's 20 kHz.
 #if defined(GMAW_SANITIZER_BUILD)
 constexpr int kRandomSpecs = 4;
-constexpr double kControlRates_Hz[] = {10e3, 45e3, 200e3};
+constexpr double kControlRates_Hz[] = {45e3, 200e3};
 #else
 constexpr int kRandomSpecs = 24;
 constexpr double kControlRates_Hz[] = {10e3, 20e3, 25e3, 40e3, 45e3, 50e3, 100e3, 200e3};
@@ -149,6 +150,11 @@ TEST(DesignControlRates, AShortCircuitTooFastForTheRateSaysTheFastestSettlingItA
   EXPECT_TRUE(std::isfinite(design.short_circuit.fastest_settling_time_s));
   EXPECT_GT(design.short_circuit.fastest_settling_time_s, spec.short_circuit.settling_time_s);
   EXPECT_NE(design.message.find("the fastest settling at 20000 Hz"), std::string::npos)
+      << design.message;
+  // Its switched loop is late too, after the retunes: the message says how
+  // fast the designs tried got there.
+  EXPECT_NE(design.message.find("at 20000 Hz the fastest switched-loop settling of "),
+            std::string::npos)
       << design.message;
 }
 
