@@ -1,5 +1,6 @@
 #pragma once
-// gmaw-design --model M.json --spec S.json [--machine MC.json] -o D.json [--report R.html] [--allow-miss]
+// gmaw-design --model M.json --spec S.json [--machine MC.json] -o D.json [--report R.html]
+//             [--robust | --nominal-only] [--allow-miss]
 // gmaw-design --model M.json --spec S.json --evaluate G.json [--json] [--report R.html]
 //
 // Designs the switched PID (one per phase) by root locus, verifies it in
@@ -51,6 +52,17 @@ inline void AddDesignOptions(CLI::App& app, DesignToolOptions& options) {
   app.add_option("--report", c.report_path, "also write an HTML report with the figures");
   app.add_flag("--allow-miss", options.allow_miss,
                "write the design and exit 0 even if it (or the given gains) misses the spec");
+  auto* robust =
+      app.add_flag("--robust", c.design.robust,
+                   "choose each phase's gains by their worst case over the spec's scenarios "
+                   "(unmodelled delay and lags, the cable's L, the model's intervals; NLopt "
+                   "minimax from the nominal design), the nominal design kept beside them in "
+                   "design.json and the report; by default only a phase whose nominal gains "
+                   "fail a scenario is designed so")
+          ->excludes(evaluate);
+  app.add_flag("--nominal-only", [&c](std::int64_t) { c.design.robust_fallback = false; },
+               "never the robust design: a nominal design that fails a scenario is a miss")
+      ->excludes(robust);
   app.add_flag("--no-robustness", [&c](std::int64_t) { c.design.assess_robustness = false; },
                "skip the Monte Carlo over perturbed models");
 }

@@ -60,6 +60,13 @@ inline void AddPipelineOptions(CLI::App& app, PipelineCommandOptions& options) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--seed", options.pipeline.seed, "seed of the simulations")->capture_default_str();
+  auto* robust = app.add_flag(
+      "--robust", options.pipeline.robust,
+      "design each phase's gains by their worst case over the spec's scenarios (gmaw-design "
+      "--robust); by default only for a phase whose nominal gains fail a scenario");
+  app.add_flag("--nominal-only", [&options](std::int64_t) { options.pipeline.robust_fallback = false; },
+               "never take the robust design: a nominal design that misses stops the run")
+      ->excludes(robust);
   app.add_flag("--allow-miss", options.pipeline.allow_miss,
                "go on to codegen and firmware with a design that misses its spec");
   app.add_flag("--quiet", options.pipeline.quiet, "print only failures");

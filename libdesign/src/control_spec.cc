@@ -52,6 +52,24 @@ JsonNode AtSi(const JsonNode& object, std::string_view key) {
   return object.At(key);  // fails: missing
 }
 
+// A list of first-order lags in seconds (scenarios.converter_lag_s ...).
+std::vector<double> ReadLags(const JsonNode& object, std::string_view key,
+                             std::vector<double> fallback) {
+  const auto node = FindSi(object, key);
+  if (!node) return fallback;
+  if (!node->json().is_array() || node->ArraySize() > kSpecRanges.lags_max) {
+    node->Fail("expected an array of at most " + std::to_string(kSpecRanges.lags_max) +
+               " lags in s, found " + node->json().dump());
+  }
+  std::vector<double> lags;
+  for (std::size_t k = 0; k < node->ArraySize(); ++k) {
+    const JsonNode lag = node->At(k);
+    lag.PositiveNumber();
+    lags.push_back(NumberInRange(lag, 0, kSpecRanges.lag_max_s, "s"));
+  }
+  return lags;
+}
+
 double InOpenUnitInterval(const JsonNode& node) {
   const double value = node.Number();
   if (!(value > 0 && value < 1)) {
@@ -279,9 +297,49 @@ ControlSpec ReadControlSpec(const JsonNode& root) {
     RejectUnknownKeys(*health, {"ramp_error_spread_max", "oscillation_rms_max_A",
                                 "e_w_limit_fraction_max", "detection_latency_max_s"});
   }
+  if (const auto scenarios = root.Find("scenarios")) {
+    ScenarioSpec& c = spec.scenarios;
+    if (const auto n = scenarios->Find("extra_delay_samples")) {
+      c.extra_delay_samples =
+          static_cast<int>(n->IntegerIn(0, kSpecRanges.extra_delay_samples_max));
+    }
+    c.converter_lag_s = ReadLags(*scenarios, "converter_lag_s", c.converter_lag_s);
+    c.sensor_lag_s = ReadLags(*scenarios, "sensor_lag_s", c.sensor_lag_s);
+    if (const auto l = FindSi(*scenarios, "cable_L_H")) {
+      c.cable_L_H = l->NonNegativeNumber();
+      NumberInRange(*l, 0, kSpecRanges.cable_L_max_H, "H");
+    }
+    if (const auto f = scenarios->Find("cable_L_fraction")) {
+      c.cable_L_fraction = f->NonNegativeNumber();
+      NumberInRange(*f, 0, kSpecRanges.cable_L_fraction_max, "");
+    }
+    if (const auto b = scenarios->Find("parameter_intervals")) c.parameter_intervals = b->Boolean();
+    if (const auto n = scenarios->Find("undetermined_points")) {
+      c.undetermined_points =
+          static_cast<int>(n->IntegerIn(0, kSpecRanges.undetermined_points_max));
+    }
+    if (const auto ms = scenarios->Find("peak_sensitivity_max")) {
+      c.peak_sensitivity_max = ms->PositiveNumber();
+      NumberInRange(*ms, kSpecRanges.scenario_peak_sensitivity_min,
+                    kSpecRanges.scenario_peak_sensitivity_max, "");
+    }
+    if (const auto f = scenarios->Find("settling_time_factor_max")) {
+      c.settling_time_factor_max = f->PositiveNumber();
+      NumberInRange(*f, 1, kSpecRanges.settling_time_factor_max_max, "");
+    }
+    if (const auto e = scenarios->Find("ramp_rate_error_max")) {
+      c.ramp_rate_error_max = e->PositiveNumber();
+      NumberInRange(*e, 0, 1, "");
+    }
+    RejectUnknownKeys(*scenarios,
+                      {"extra_delay_samples", "converter_lag_s", "sensor_lag_s",
+                       "cable_L_H", "cable_L_fraction", "parameter_intervals", "undetermined_points",
+                       "peak_sensitivity_max", "settling_time_factor_max",
+                       "ramp_rate_error_max"});
+  }
   RejectUnknownKeys(root, {"schema", "description", "control_rate_Hz",
                            "computation_delay_samples", "e_w_limits_V", "short_circuit", "arc",
-                           "switching", "loop_health"});
+                           "switching", "loop_health", "scenarios"});
   spec.Validate();
   return spec;
 }
@@ -324,6 +382,22 @@ nlohmann::ordered_json ControlSpecToJson(const ControlSpec& spec) {
   health["oscillation_rms_max_A"] = spec.loop_health.oscillation_rms_max_A;
   health["e_w_limit_fraction_max"] = spec.loop_health.e_w_limit_fraction_max;
   health["detection_latency_max_s"] = spec.loop_health.detection_latency_max_s;
+  json["scenarios"] = ScenarioSpecToJson(spec.scenarios);
+  return json;
+}
+
+nlohmann::ordered_json ScenarioSpecToJson(const ScenarioSpec& c) {
+  nlohmann::ordered_json json;
+  json["extra_delay_samples"] = c.extra_delay_samples;
+  json["converter_lag_s"] = c.converter_lag_s;
+  json["sensor_lag_s"] = c.sensor_lag_s;
+  json["cable_L_H"] = c.cable_L_H;
+  json["cable_L_fraction"] = c.cable_L_fraction;
+  json["parameter_intervals"] = c.parameter_intervals;
+  json["undetermined_points"] = c.undetermined_points;
+  json["peak_sensitivity_max"] = c.peak_sensitivity_max;
+  json["settling_time_factor_max"] = c.settling_time_factor_max;
+  json["ramp_rate_error_max"] = c.ramp_rate_error_max;
   return json;
 }
 
@@ -342,7 +416,12 @@ std::string ExampleControlSpecJson() {
       "threshold (gradient_filter_time_s and the gradient thresholds may be given too). "
       "loop_health (optional, these are the defaults): the switched loop's ramp-error spread "
       "over phases, its noise-free residual oscillation in A rms, the share of steps with E_W "
-      "at a limit, the phase detector's latency.";
+      "at a limit, the phase detector's latency. scenarios (optional, these are the "
+      "defaults): the unmodelled dynamics and model errors each phase's gains must survive "
+      "(one more sample of delay, the converter's and the current sensor's first-order lags, "
+      "the cable's L -/+ a fraction of it, each identified parameter across its 95 % interval, an undetermined "
+      "one over its whole range) and what surviving means (Ms, settling within a factor of "
+      "the spec's time, the ramp-rate error).";
   example["control_rate_Hz"] = 100000;
   example["computation_delay_samples"] = 1;
   example["e_w_limits_V"] = {0, 100};
@@ -358,6 +437,7 @@ std::string ExampleControlSpecJson() {
                             {"oscillation_rms_max_A", health.oscillation_rms_max_A},
                             {"e_w_limit_fraction_max", health.e_w_limit_fraction_max},
                             {"detection_latency_max_s", health.detection_latency_max_s}};
+  example["scenarios"] = ScenarioSpecToJson(ScenarioSpec{});
   return example.dump(2) + "\n";
 }
 

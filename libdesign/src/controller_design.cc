@@ -238,6 +238,12 @@ void ControllerDesignOptions::Validate() const {
   verification.Validate();
   closed_loop.Validate();
   robustness.Validate();
+  for (double ms : scenario_peak_sensitivities) {
+    if (!(ms > 1) || !std::isfinite(ms)) {
+      throw std::invalid_argument("ControllerDesignOptions: scenario_peak_sensitivities holds " +
+                                  std::to_string(ms) + " (need each Ms > 1)");
+    }
+  }
   if (!(max_rate_factor > 1) || !std::isfinite(max_rate_factor) ||
       !(didt_tolerance > 0 && didt_tolerance < 1)) {
     std::ostringstream message;
@@ -248,12 +254,10 @@ void ControllerDesignOptions::Validate() const {
   }
 }
 
-ControllerDesign DesignController(const CircuitModel& model,
-                                  const ControlSpec& spec,
-                                  const ControllerDesignOptions& options) {
-  ValidateCircuitModel(model);
-  spec.Validate();
-  options.Validate();
+namespace {
+
+ControllerDesign DesignNominal(const CircuitModel& model, const ControlSpec& spec,
+                               const ControllerDesignOptions& options) {
   ControllerDesign design;
   design.model = model;
   design.spec = spec;
@@ -297,6 +301,78 @@ ControllerDesign DesignController(const CircuitModel& model,
   }
   NoteFastestSwitchedLoop(spec, best, designs, &design);
   return design;
+}
+
+}  // namespace
+
+ControllerDesign DesignController(const CircuitModel& model,
+                                  const ControlSpec& spec,
+                                  const ControllerDesignOptions& options) {
+  ValidateCircuitModel(model);
+  spec.Validate();
+  options.Validate();
+  ControllerDesign nominal = DesignNominal(model, spec, options);
+  // A phase that settles in time nominally and fails only its scenarios:
+  // what the minimax is for (a spec the rate cannot meet is not).
+  const auto fails_scenarios = [](const PhaseDesign& d) {
+    return d.discrete_loop.meets_settling && d.meets_step && !d.scenarios.passes;
+  };
+  const bool fallback = options.robust_fallback && !nominal.meets_spec &&
+                        (fails_scenarios(nominal.short_circuit) || fails_scenarios(nominal.arc));
+  if (!options.robust && !fallback) return nominal;
+  ControllerDesign robust;
+  robust.model = model;
+  robust.spec = spec;
+  NominalBeside beside;
+  // The fallback makes robust only the phases that fail a scenario; a
+  // phase that misses its settling time keeps its design and what it says
+  // of the rate.
+  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+    if (!options.robust && !fails_scenarios(nominal.phase(p))) {
+      (p == Phase::kShortCircuit ? robust.short_circuit : robust.arc) = nominal.phase(p);
+      RobustPhaseSearch& kept =
+          p == Phase::kShortCircuit ? beside.short_circuit_search : beside.arc_search;
+      kept.start = kept.gains = nominal.phase(p).gains;
+      kept.scenarios = static_cast<int>(nominal.phase(p).scenarios.results.size());
+      continue;
+    }
+    RobustPhaseSearch search = RobustPhasePid(model, p, spec, options.uncertainty,
+                                              nominal.phase(p).gains, options.pid,
+                                              options.robust_search);
+    std::ostringstream method;
+    method << "robust minimax over the nominal loop and " << search.scenarios
+           << " scenarios, from the nominal " << nominal.phase(p).method;
+    (p == Phase::kShortCircuit ? robust.short_circuit : robust.arc) =
+        EvaluatePhase(model, p, spec, search.gains, options, method.str());
+    (p == Phase::kShortCircuit ? beside.short_circuit_search : beside.arc_search) =
+        std::move(search);
+  }
+  Finish(&robust, options);
+  beside.short_circuit = nominal.short_circuit;
+  beside.arc = nominal.arc;
+  beside.meets_spec = nominal.meets_spec;
+  beside.message = nominal.message;
+  std::ostringstream note;
+  note.precision(4);
+  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+    const RobustPhaseSearch& s = beside.search(p);
+    if (s.evaluations == 0) {
+      note << "\nrobust " << PhaseName(p) << ": the nominal design, which "
+           << (nominal.phase(p).meets_spec ? "meets its spec" : "fails no scenario");
+      continue;
+    }
+    note << "\nrobust " << PhaseName(p) << ": worst case " << s.start_cost << " -> " << s.cost
+         << " (1 or less: the nominal settling time met and every scenario passed) in "
+         << s.evaluations << " evaluations; the nominal design "
+         << (nominal.phase(p).meets_spec ? "meets" : "misses") << " its spec";
+  }
+  if (!options.robust) {
+    note << "\nthe robust design is taken because the nominal design misses its spec:\n"
+         << nominal.message;
+  }
+  robust.message += note.str();
+  robust.nominal = std::move(beside);
+  return robust;
 }
 
 ControllerDesign EvaluateController(const CircuitModel& model,

@@ -82,9 +82,12 @@ DesignCommandResult RunDesignCommand(const DesignCommandOptions& options,
     sources.gains_path = options.evaluate_path;
     sources.gains_sha256 = Sha256OfFile(options.evaluate_path);
   }
+  // The identification's intervals, for the scenarios (design_scenarios.h).
+  ControllerDesignOptions design_options = options.design;
+  design_options.uncertainty = ReadModelUncertainty(options.model_path);
   result.design = options.evaluating()
-                      ? EvaluateController(model, spec, gains, options.design)
-                      : DesignController(model, spec, options.design);
+                      ? EvaluateController(model, spec, gains, design_options)
+                      : DesignController(model, spec, design_options);
   const ControllerDesign& design = result.design;
   // Everything is formatted (the report's figures drawn) before anything
   // is written, so that a failure leaves the previous outputs as they were;

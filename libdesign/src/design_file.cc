@@ -48,6 +48,8 @@ Json SearchToJson(const PidDesignResult& r) {
   return j;
 }
 
+Json RobustToJson(const NominalBeside& nominal, const ControlSpec& spec);
+
 Json ClosedLoopToJson(const ControllerDesign& design) {
   Json j;
   const ClosedLoopOptions& o = design.closed_loop_options;
@@ -80,8 +82,31 @@ void PutVerdict(const ControllerDesign& design, Json* j) {
   (*j)["controller"] = ControllerConfigToJson(design.controller);
   if (design.closed_loop) (*j)["closed_loop"] = ClosedLoopToJson(design);
   if (design.robustness) (*j)["robustness"] = RobustnessToJson(*design.robustness);
+  if (design.nominal) (*j)["robust"] = RobustToJson(*design.nominal, design.spec);
   (*j)["meets_spec"] = design.meets_spec;
   (*j)["message"] = design.message;
+}
+
+// $.robust: per phase the minimax search and the nominal design it
+// started from (its gains, figures and scenarios), and the nominal verdict.
+Json RobustToJson(const NominalBeside& nominal, const ControlSpec& spec) {
+  Json j;
+  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+    const PhaseDesign& d = nominal.phase(p);
+    Json& phase = j[PhaseKey(p)];
+    phase["search"] = RobustPhaseSearchToJson(nominal.search(p));
+    Json& n = phase["nominal"];
+    n["gains"] = PidGainsToJson(d.gains);
+    n["method"] = d.method;
+    n["discrete"] = LoopAnalysisToJson(d.discrete_loop);
+    if (!d.scenarios.results.empty()) n["scenarios"] = PhaseScenariosToJson(d.scenarios);
+    n["meets_spec"] = d.meets_spec;
+    n["message"] = d.message;
+  }
+  (void)spec;
+  j["nominal_meets_spec"] = nominal.meets_spec;
+  j["nominal_message"] = nominal.message;
+  return j;
 }
 
 Json Header(const char* schema, const ControllerDesign& design,
@@ -166,6 +191,7 @@ Json PhaseDesignToJson(const PhaseDesign& d,
   step["settling_time_s"] = Number(d.step.settling_time_s);
   step["meets_spec"] = d.meets_step;
   j["settling_margin_s"] = Number(d.settling_margin_s);
+  if (!d.scenarios.results.empty()) j["scenarios"] = PhaseScenariosToJson(d.scenarios);
   if (!d.meets_spec && d.continuous_design) {
     j["fastest_settling_time_s"] = Number(d.fastest_settling_time_s);
     j["control_rate_that_meets_Hz"] = Number(d.control_rate_that_meets_Hz);
@@ -198,7 +224,7 @@ void WriteDesignFile(const std::string& path, const ControllerDesign& design,
 void RejectUnknownDesignKeys(const JsonNode& root) {
   RejectUnknownKeys(root, {"schema", "generator", "description", "model", "spec", "machine",
                            "short_circuit", "arc", "controller", "closed_loop", "robustness",
-                           "meets_spec", "message"});
+                           "robust", "meets_spec", "message"});
   if (const auto model = root.Find("model")) {
     RejectUnknownKeys(*model, {"path", "sha256", "known", "short_circuit", "arc"});
   }
@@ -212,7 +238,7 @@ void RejectUnknownDesignKeys(const JsonNode& root) {
     if (const auto node = root.Find(phase)) {
       RejectUnknownKeys(*node, {"gains", "zeros_rad_per_s", "high_frequency_gain_V_per_A",
                                 "method", "retuned_in_z_plane", "search", "spec",
-                                "continuous", "discrete", "settling_margin_s",
+                                "continuous", "discrete", "settling_margin_s", "scenarios",
                                 "fastest_settling_time_s", "control_rate_that_meets_Hz",
                                 "meets_spec", "message"});
     }

@@ -438,6 +438,81 @@ Figure RobustnessHistogramFigure(const ControllerDesign& design) {
   return figure;
 }
 
+namespace {
+
+std::vector<std::string> ScenarioRow(const ScenarioResult& r) {
+  return {r.scenario.name, ScenarioKindName(r.scenario.kind), r.stable ? "yes" : "NO",
+          Fixed(r.peak_sensitivity, 3), Fixed(r.phase_margin_deg, 3), Us(r.settling_time_s),
+          Fixed(100 * r.ramp_rate_error, 3), r.passes ? "passes" : "FAILS"};
+}
+
+// The scenarios of design_scenarios.h: the worst of each phase, then every
+// one; with --robust, the nominal design beside the robust one.
+void AddScenarioTables(HtmlReport& report, const ControllerDesign& design) {
+  if (design.short_circuit.scenarios.results.empty() && design.arc.scenarios.results.empty()) {
+    return;
+  }
+  report.AddHeading("Unmodelled dynamics: the scenarios");
+  const ScenarioSpec& c = design.spec.scenarios;
+  const std::string bounds = "a scenario passes when its loop is stable, Ms <= " +
+                             Fixed(c.peak_sensitivity_max, 3) + ", it settles within " +
+                             Fixed(c.settling_time_factor_max, 3) +
+                             " times the spec's time and its ramp error is within " +
+                             Fixed(100 * c.ramp_rate_error_max, 3) + " %";
+  const std::vector<std::string> header = {"scenario", "kind",        "stable",   "Ms",
+                                           "PM (deg)", "settling",    "ramp error (%)",
+                                           "verdict"};
+  std::vector<std::vector<std::string>> worst;
+  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+    const PhaseScenarios& s = design.phase(p).scenarios;
+    if (s.results.empty()) continue;
+    std::vector<std::string> row = ScenarioRow(s.results[s.worst]);
+    row.insert(row.begin(), std::string(PhaseName(p)) + " (" +
+                                std::to_string(s.results.size() - s.failing) + " of " +
+                                std::to_string(s.results.size()) + " pass)");
+    worst.push_back(row);
+  }
+  std::vector<std::string> worst_header = header;
+  worst_header.insert(worst_header.begin(), "phase");
+  report.AddTable(worst_header, worst, "the worst scenario of each phase; " + bounds);
+  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+    const PhaseScenarios& s = design.phase(p).scenarios;
+    std::vector<std::vector<std::string>> rows;
+    for (const ScenarioResult& r : s.results) rows.push_back(ScenarioRow(r));
+    report.AddTable(header, rows, std::string("every scenario of the ") + PhaseName(p));
+  }
+  if (!design.nominal) return;
+  report.AddHeading("Robust design beside the nominal one");
+  std::vector<std::vector<std::string>> rows;
+  for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+    const RobustPhaseSearch& search = design.nominal->search(p);
+    for (const PhaseDesign* d : {&design.nominal->phase(p), &design.phase(p)}) {
+      const bool nominal = d == &design.nominal->phase(p);
+      const PhaseScenarios& s = d->scenarios;
+      const LoopAnalysis& z = d->discrete_loop;
+      rows.push_back(
+          {PhaseName(p), nominal ? "nominal" : "robust", Fixed(d->gains.Kp), Fixed(d->gains.Ti_s),
+           Fixed(d->gains.Td_s), Fixed(d->gains.N),
+           Us(std::max(z.settling_time_from_response_s, z.settling_time_after_switch_s)),
+           Fixed(z.margins.peak_sensitivity, 3), Fixed(z.margins.phase_margin_deg, 3),
+           std::to_string(s.results.size() - s.failing) + " of " + std::to_string(s.results.size()),
+           s.results.empty() ? "-" : s.results[s.worst].scenario.name,
+           search.evaluations == 0 ? "-" : Fixed(nominal ? search.start_cost : search.cost, 3),
+           d->meets_spec ? "meets" : "misses"});
+    }
+  }
+  report.AddTable({"phase", "design", "Kp (V/A)", "Ti (s)", "Td (s)", "N", "settling (discrete)",
+                   "Ms", "PM (deg)", "scenarios passing", "worst scenario", "worst case J",
+                   "phase spec"},
+                  rows,
+                  "the minimax J (robust_design.h) is 1 or less when the nominal loop settles "
+                  "with the design's margin and every scenario passes; the nominal design was " +
+                      std::string(design.nominal->meets_spec ? "meeting" : "missing") +
+                      " its whole spec");
+}
+
+}  // namespace
+
 HtmlReport DesignReport(const ControllerDesign& design, const DesignSources& sources) {
   HtmlReport report("gmaw-design: switched PID current controller");
   report.AddHeading("Summary");
@@ -482,6 +557,7 @@ HtmlReport DesignReport(const ControllerDesign& design, const DesignSources& sou
     report.AddFigure(ResponseFigure(design, p),
                      "step and ramp responses, and the slope after a phase change");
   }
+  AddScenarioTables(report, design);
   if (design.closed_loop) {
     report.AddHeading("Switched closed loop");
     const ClosedLoopResults& r = design.closed_loop->results;

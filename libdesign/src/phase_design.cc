@@ -47,6 +47,15 @@ void Judge(PhaseDesign* d) {
                                       d->discrete_loop.settling_time_after_switch_s);
 }
 
+// The scenarios of design_scenarios.h, their verdict in meets_spec.
+void JudgeScenarios(PhaseDesign* d, const CircuitModel& model, const ControlSpec& spec,
+                    const ControllerDesignOptions& options) {
+  if (!options.assess_scenarios) return;
+  d->scenarios = AssessScenarios(model, d->phase, d->gains, spec, options.uncertainty,
+                                 options.robustness.analysis);
+  d->meets_spec = d->meets_spec && d->scenarios.passes;
+}
+
 std::string Summary(const PhaseDesign& d) {
   const LoopAnalysis& z = d.discrete_loop;
   std::ostringstream out;
@@ -82,6 +91,21 @@ std::string Summary(const PhaseDesign& d) {
         << " against at most " << FormatMicroseconds(z.spec.rise_time_max_s)
         << (MeetsRise(d.step, z.spec) ? "" : " (misses: a "
             "shorter settling time asked makes the search choose a faster loop)");
+  }
+  if (!d.scenarios.results.empty()) {
+    const ScenarioResult& worst = d.scenarios.results[d.scenarios.worst];
+    out << "; scenarios: " << d.scenarios.results.size() - d.scenarios.failing << " of "
+        << d.scenarios.results.size() << " pass, the worst " << DescribeScenario(worst);
+    if (!d.scenarios.passes) {
+      out << " (a scenario fails when its loop is unstable, Ms > "
+          << d.scenarios.spec.peak_sensitivity_max << ", it settles later than "
+          << d.scenarios.spec.settling_time_factor_max
+          << " times the spec's time or its ramp error exceeds "
+          << 100 * d.scenarios.spec.ramp_rate_error_max
+          << " %; gmaw-design --robust chooses the gains by their worst case over the "
+             "scenarios, a longer settling time asked leaves them room, or the spec's "
+             "scenarios can be narrowed to what the machine has)";
+    }
   }
   if (!d.meets_spec && std::isfinite(d.fastest_settling_time_s)) {
     out << "; the fastest settling at " << std::llround(1 / z.sample_time_s)
@@ -143,10 +167,11 @@ double RateThatMeets(const CircuitModel& model, Phase phase,
 
 }  // namespace
 
-PhaseDesign DesignPhase(const CircuitModel& model, Phase phase,
-                        const ControlSpec& spec,
-                        const ControllerDesignOptions& options) {
-  options.Validate();
+namespace {
+
+// Steps 1 to 4 and the scenarios, at options.pid's Ms bound.
+PhaseDesign DesignPhaseOnce(const CircuitModel& model, Phase phase, const ControlSpec& spec,
+                            const ControllerDesignOptions& options) {
   PhaseDesign d;
   d.phase = phase;
   d.continuous_design =
@@ -198,7 +223,32 @@ PhaseDesign DesignPhase(const CircuitModel& model, Phase phase,
       d.fastest_settling_time_s = std::numeric_limits<double>::quiet_NaN();
     }
   }
+  JudgeScenarios(&d, model, spec, options);
   d.message = Summary(d);
+  return d;
+}
+
+}  // namespace
+
+PhaseDesign DesignPhase(const CircuitModel& model, Phase phase,
+                        const ControlSpec& spec,
+                        const ControllerDesignOptions& options) {
+  options.Validate();
+  PhaseDesign d = DesignPhaseOnce(model, phase, spec, options);
+  if (d.scenarios.passes || !d.discrete_loop.meets_settling) return d;
+  // Gains that meet the nominal spec but fail a scenario: less Ms, more
+  // margin for the dynamics the model leaves out.
+  for (double ms : options.scenario_peak_sensitivities) {
+    if (!(ms < options.pid.max_peak_sensitivity)) continue;
+    ControllerDesignOptions lower = options;
+    lower.pid.max_peak_sensitivity = ms;
+    PhaseDesign candidate = DesignPhaseOnce(model, phase, spec, lower);
+    if (candidate.meets_spec) {
+      candidate.method += ", Ms <= " + FormatDouble("%g", ms) + " for the scenarios";
+      candidate.message = Summary(candidate);
+      return candidate;
+    }
+  }
   return d;
 }
 
@@ -221,15 +271,16 @@ PhaseDesign DesignPhaseForSettling(const CircuitModel& model, Phase phase,
 
 PhaseDesign EvaluatePhase(const CircuitModel& model, Phase phase,
                           const ControlSpec& spec, const PidGains& gains,
-                          const ControllerDesignOptions& options) {
+                          const ControllerDesignOptions& options, const std::string& method) {
   options.Validate();
   PhaseDesign d;
   d.phase = phase;
   d.gains = gains;
-  d.method = "given";
+  d.method = method;
   d.discrete_loop = AnalyseDiscreteLoop(model, phase, gains, spec, options.verification);
   d.continuous_loop = AnalyseContinuousLoop(model, phase, gains, spec, options.verification);
   Judge(&d);
+  JudgeScenarios(&d, model, spec, options);
   d.message = Summary(d);
   return d;
 }

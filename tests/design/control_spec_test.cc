@@ -117,6 +117,56 @@ TEST(ControlSpec, ReadsTheLoopHealthBoundsOrTheirDefaultsAndRefusesOthers) {
               HasSubstr("takes SI units: expected \"detection_latency_max_s\""));
 }
 
+TEST(ControlSpec, ReadsTheScenariosOrTheirDefaultsAndRefusesOthers) {
+  const ControlSpec defaults = ParseSpec(kMinimal);
+  const ScenarioSpec documented;
+  EXPECT_EQ(defaults.scenarios.converter_lag_s, documented.converter_lag_s);
+  EXPECT_EQ(defaults.scenarios.converter_lag_s.size(), 3u);
+  EXPECT_EQ(defaults.scenarios.peak_sensitivity_max, 3.0);
+  const auto with = [](const std::string& scenarios) {
+    return R"({ "schema": "gmaw-spec/1",
+      "short_circuit": { "settling_time_s": 125e-6, "ramp_A_per_s": 60000 },
+      "arc": { "settling_time_s": 500e-6, "ramp_A_per_s": -20000 },
+      "scenarios": { )" + scenarios + " } }";
+  };
+  const ControlSpec asked = ParseSpec(with(R"("extra_delay_samples": 2,
+      "converter_lag_s": [15e-6], "sensor_lag_s": [], "cable_L_H": 10e-6, "cable_L_fraction": 0.2,
+      "parameter_intervals": false, "undetermined_points": 3, "peak_sensitivity_max": 2.5,
+      "settling_time_factor_max": 2, "ramp_rate_error_max": 0.05)"));
+  EXPECT_EQ(asked.scenarios.extra_delay_samples, 2);
+  ASSERT_EQ(asked.scenarios.converter_lag_s.size(), 1u);
+  EXPECT_DOUBLE_EQ(asked.scenarios.converter_lag_s[0], 15e-6);
+  EXPECT_TRUE(asked.scenarios.sensor_lag_s.empty());
+  EXPECT_DOUBLE_EQ(asked.scenarios.cable_L_H, 10e-6);
+  EXPECT_EQ(asked.scenarios.cable_L_fraction, 0.2);
+  EXPECT_FALSE(asked.scenarios.parameter_intervals);
+  EXPECT_EQ(asked.scenarios.undetermined_points, 3);
+  EXPECT_EQ(asked.scenarios.peak_sensitivity_max, 2.5);
+  EXPECT_EQ(asked.scenarios.settling_time_factor_max, 2);
+  EXPECT_EQ(asked.scenarios.ramp_rate_error_max, 0.05);
+  // Written out whole, read back the same.
+  const ControlSpec back = ParseSpec(ControlSpecToJson(asked).dump());
+  EXPECT_EQ(back.scenarios.converter_lag_s, asked.scenarios.converter_lag_s);
+  EXPECT_EQ(back.scenarios.undetermined_points, 3);
+  EXPECT_THAT(SpecErrorOf(with(R"("converter_lag_s": [10e-6, 2e-3])")),
+              HasSubstr("$.scenarios.converter_lag_s[1]"));
+  EXPECT_THAT(SpecErrorOf(with(R"("sensor_lag_s": 5e-6)")),
+              HasSubstr("$.scenarios.sensor_lag_s"));
+  EXPECT_THAT(SpecErrorOf(with(R"("extra_delay_samples": 1.5)")),
+              HasSubstr("$.scenarios.extra_delay_samples"));
+  EXPECT_THAT(SpecErrorOf(with(R"("cable_L_fraction": 1.5)")),
+              HasSubstr("$.scenarios.cable_L_fraction"));
+  EXPECT_THAT(SpecErrorOf(with(R"("cable_L_uH": 20)")),
+              HasSubstr("did you mean \"cable_L_H\""));
+  EXPECT_THAT(SpecErrorOf(with(R"("peak_sensitivity_max": 1.0)")),
+              HasSubstr("$.scenarios.peak_sensitivity_max"));
+  EXPECT_THAT(SpecErrorOf(with(R"("settling_time_factor_max": 0.5)")),
+              HasSubstr("$.scenarios.settling_time_factor_max"));
+  EXPECT_THAT(SpecErrorOf(with(R"("converter_lag_us": [10])")),
+              HasSubstr("takes SI units: expected \"converter_lag_s\""));
+  EXPECT_THAT(SpecErrorOf(with(R"("sensor_lags_s": [1e-6])")), HasSubstr("sensor_lag_s"));
+}
+
 TEST(ControlSpec, OmittedKeysTakeTheDocumentedDefaults) {
   const ControlSpec spec = ParseSpec(kMinimal);
   EXPECT_EQ(spec.control_rate_Hz, 100000);

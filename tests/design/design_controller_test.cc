@@ -167,7 +167,10 @@ TEST(ControllerDesign, RetunesInTheZPlaneWhenSamplingBreaksTheContinuousDesign) 
 TEST(ControllerDesign, SaysTheFastestSettlingAndARateThatMeetsWhenNoGainDoes) {
   ControlSpec spec = PaperSpec();
   spec.control_rate_Hz = 20000;  // 125 us is two and a half periods
-  const ControllerDesignOptions options;
+  // The rate named is the nominal spec's (the scenarios' own test is
+  // design_scenarios_test.cc).
+  ControllerDesignOptions options;
+  options.assess_scenarios = false;
   const PhaseDesign d = DesignPhase(PaperModel(), Phase::kShortCircuit, spec, options);
   EXPECT_FALSE(d.meets_spec);
   EXPECT_GT(d.fastest_settling_time_s, spec.short_circuit.settling_time_s);
@@ -222,6 +225,10 @@ TEST(ControllerDesign, RetunesAPhaseThatSettlesLateOnlyInTheSwitchedLoop) {
   spec.control_rate_Hz = 45000;
   ControllerDesignOptions options;
   options.assess_robustness = false;
+  // The retune's subject is the switched loop; at 45 kHz the arc's first
+  // design fails the 30 us converter lag, and the robust fallback would
+  // redesign it (design_scenarios_test.cc).
+  options.assess_scenarios = false;
   const PhaseDesign first = DesignPhase(PaperModel(), Phase::kShortCircuit, spec, options);
   ASSERT_TRUE(first.meets_spec) << first.message;
   const ControllerDesign d = DesignController(PaperModel(), spec, options);

@@ -295,6 +295,8 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
              design.spec_path = options.spec_path;
              design.machine_path = options.machine_path;
              design.output_path = staging.File("design.json");
+             design.design.robust = options.robust;
+             design.design.robust_fallback = options.robust_fallback;
              std::ostringstream out;
              DesignCommandResult result = RunDesignCommand(design, out);
              run.design = std::move(result.design);

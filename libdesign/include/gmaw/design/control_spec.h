@@ -64,9 +64,20 @@
 //   reignition_voltage_samples   an integer in [0, 64]
 //   max_short_circuit_s          [0, 1] s
 //   trip_current_A               [0, 10000] A
+//   scenarios.extra_delay_samples   an integer in [0, 16] (0: none)
+//   scenarios.converter_lag_s, .sensor_lag_s  up to 8 lags, each in (0, 1e-3] s
+//   scenarios.cable_L_H             [0, 1e-3] H (0: none)
+//   scenarios.cable_L_fraction      [0, 1] (0: none)
+//   scenarios.parameter_intervals   true or false
+//   scenarios.undetermined_points   an integer in [0, 16] (0: none)
+//   scenarios.peak_sensitivity_max  [1.1, 100]
+//   scenarios.settling_time_factor_max  [1, 100]
+//   scenarios.ramp_rate_error_max   (0, 1]
 
+#include <cstddef>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -103,6 +114,15 @@ struct ControlSpecRanges {
   double oscillation_rms_max_max_A = 1000;
   double detection_latency_max_min_s = 1e-6;
   double detection_latency_max_max_s = 0.1;
+  long long extra_delay_samples_max = 16;
+  double lag_max_s = 1e-3;
+  std::size_t lags_max = 8;
+  double cable_L_max_H = 1e-3;
+  double cable_L_fraction_max = 1;
+  long long undetermined_points_max = 16;
+  double scenario_peak_sensitivity_min = 1.1;
+  double scenario_peak_sensitivity_max = 100;
+  double settling_time_factor_max_max = 100;
 };
 inline constexpr ControlSpecRanges kSpecRanges{};
 
@@ -149,6 +169,57 @@ struct LoopHealthSpec {
   double detection_latency_max_s = 100e-6;
 };
 
+// The unmodelled dynamics and model errors each phase's gains are verified
+// against in the discrete loop (design_scenarios.h), beside the nominal
+// model: a scenario passes when its loop is stable, Ms <=
+// peak_sensitivity_max, it settles (the later of the step and the switch)
+// within settling_time_factor_max times the spec's time, and its predicted
+// ramp-rate error is within ramp_rate_error_max. The defaults:
+//   extra_delay_samples   1: one more sample between the ADC and the duty
+//                         (a slower conversion, a late PWM update);
+//   converter_lag_s       10, 20, 30 us: the inverter's output as a first-
+//                         order lag (its output filter and the transformer's
+//                         leakage: the 15-30 us that made a design at
+//                         Ms 2.3 oscillate at 6 kHz on a physical process);
+//   sensor_lag_s          5, 20 us: the current sensor's first-order lag
+//                         (a Hall-effect transducer's 20-100 kHz bandwidth);
+//   cable_L_H, cable_L_fraction  20 uH, 0.5: L -/+ half the cable's
+//                         inductance (its part of the known L moves with how
+//                         the cable is laid out: a loop of 2 x 10 m of
+//                         welding cable has about 1 uH per metre laid apart,
+//                         a fraction of that coiled or bundled);
+//   parameter_intervals   true: each identified parameter at both ends of
+//                         its 95 % interval (model.json's ci95), when known;
+//   undetermined_points   5: a parameter the logs did not determine
+//                         (std_error null, or an interval wider than a
+//                         factor of 7 each way) swept log-spaced over the
+//                         model file's whole range for it instead;
+//   peak_sensitivity_max  3 (a gain margin of 3.5 dB and a phase margin of
+//                         19.2 deg at least: a loop that rings under the
+//                         scenario's dynamics but whose ringing decays; the
+//                         paper's design reaches 2.64 in the arc with a
+//                         30 us converter lag, and is clean on a physical
+//                         process with that lag);
+//   settling_time_factor_max 4: slower in a scenario, not lost: the
+//                         transient over within a fifth of the paper's mean
+//                         short circuit (500 us of 2.5 ms), 2 ms of a 10 ms
+//                         arc (the paper's short circuit settles in 2.64
+//                         times its 125 us behind a 30 us lag at 100 kHz,
+//                         3.4 times at 50 kHz);
+//   ramp_rate_error_max   0.03: the predicted dI/dt within 3 % of alpha.
+struct ScenarioSpec {
+  int extra_delay_samples = 1;
+  std::vector<double> converter_lag_s = {10e-6, 20e-6, 30e-6};
+  std::vector<double> sensor_lag_s = {5e-6, 20e-6};
+  double cable_L_H = 20e-6;
+  double cable_L_fraction = 0.5;
+  bool parameter_intervals = true;
+  int undetermined_points = 5;
+  double peak_sensitivity_max = 3.0;
+  double settling_time_factor_max = 4.0;
+  double ramp_rate_error_max = 0.03;
+};
+
 struct ControlSpec {
   double control_rate_Hz = 100000;
   int computation_delay_samples = 1;
@@ -159,6 +230,7 @@ struct ControlSpec {
   double floor_current_A = 0;  // arc reference floor
   SwitchingSpec switching;
   LoopHealthSpec loop_health;
+  ScenarioSpec scenarios;
 
   double sample_time_s() const { return 1.0 / control_rate_Hz; }
   const PhaseSpec& phase(Phase p) const {
@@ -184,6 +256,8 @@ ControlSpec ReadControlSpec(const std::string& path);
 // The spec as a gmaw-spec/1 document, every key written out (defaults
 // included), so that design.json records exactly what was designed for.
 nlohmann::ordered_json ControlSpecToJson(const ControlSpec& spec);
+// Its "scenarios" part.
+nlohmann::ordered_json ScenarioSpecToJson(const ScenarioSpec& scenarios);
 // One phase's part of it (the optional bounds only when asked).
 nlohmann::ordered_json PhaseSpecToJson(const PhaseSpec& phase);
 

@@ -38,7 +38,15 @@
 // tried: what the rate allows them (40 kHz on the paper's model: 133.6 us
 // against 125 us).
 //
-// meets_spec: both phases settle in time in the discrete loop, and in the
+// Each phase's gains are also verified in the discrete loop against the
+// scenarios of design_scenarios.h (an extra sample of delay, the
+// converter's and the sensor's lags, L -/+ 50 %, the identified
+// parameters across their intervals, an undetermined one across its
+// range); a phase that fails one is designed again at a lower Ms bound
+// (scenario_peak_sensitivities), the first that passes taken.
+//
+// meets_spec: both phases settle in time in the discrete loop and pass
+// their scenarios, and in the
 // switched closed loop each phase's dI/dt is within `didt_tolerance` of
 // its target and, in the same run without noise (the transient, not the
 // noise the loop feeds back), every phase settles after its switch within
@@ -55,13 +63,16 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "gmaw/design/closed_loop_simulation.h"
 #include "gmaw/design/control_spec.h"
 #include "gmaw/design/controller_config.h"
+#include "gmaw/design/design_scenarios.h"
 #include "gmaw/design/loop_analysis.h"
 #include "gmaw/design/pid_design.h"
 #include "gmaw/design/pid_gains.h"
+#include "gmaw/design/robust_design.h"
 #include "gmaw/design/robustness.h"
 #include "gmaw/design/time_response.h"
 #include "gmaw/model/circuit_model.h"
@@ -84,6 +95,24 @@ struct ControllerDesignOptions {
   double didt_tolerance = 0.05;
   bool assess_robustness = true;
   RobustnessOptions robustness;
+  // The scenarios of design_scenarios.h (the spec's "scenarios"), with the
+  // identification's intervals (ReadModelUncertainty; empty: none known).
+  // A phase whose gains fail a scenario is designed again with the search's
+  // Ms bound lowered to each of scenario_peak_sensitivities in turn, the
+  // first design that meets the whole spec taken.
+  bool assess_scenarios = true;
+  ModelUncertainty uncertainty;
+  std::vector<double> scenario_peak_sensitivities = {1.7, 1.5, 1.35};
+  // --robust: after the nominal design, each phase's gains chosen by the
+  // minimax of robust_design.h from the nominal ones, judged as the nominal
+  // design is, the nominal design kept beside them.
+  bool robust = false;
+  // Without `robust`: when a phase meets its settling time nominally but
+  // fails a scenario even at the lower Ms bounds, the robust design for
+  // that phase, the nominal kept beside it (gmaw-design's and the pipeline's default;
+  // --nominal-only turns it off).
+  bool robust_fallback = true;
+  RobustSearchOptions robust_search;
 
   // Throws std::invalid_argument naming the values unless every part is
   // valid, max_rate_factor > 1 and 0 < didt_tolerance < 1.
@@ -107,8 +136,11 @@ struct PhaseDesign {
   // neither is asked).
   StepCharacteristics step;
   bool meets_step = true;
-  // The discrete loop settles within the spec's time, and its step keeps
-  // within the bounds asked.
+  // The gains in each scenario of design_scenarios.h (empty when not
+  // assessed).
+  PhaseScenarios scenarios;
+  // The discrete loop settles within the spec's time, its step keeps
+  // within the bounds asked, and every scenario passes.
   bool meets_spec = false;
   // spec t_s - discrete settling time (negative: late; -infinity: never).
   double settling_margin_s = 0;
@@ -117,6 +149,23 @@ struct PhaseDesign {
   double fastest_settling_time_s = std::numeric_limits<double>::quiet_NaN();
   double control_rate_that_meets_Hz = std::numeric_limits<double>::quiet_NaN();
   std::string message;
+};
+
+// With --robust: the nominal design the minimax started from, and the
+// searches.
+struct NominalBeside {
+  PhaseDesign short_circuit;
+  PhaseDesign arc;
+  bool meets_spec = false;
+  std::string message;
+  RobustPhaseSearch short_circuit_search;
+  RobustPhaseSearch arc_search;
+  const PhaseDesign& phase(Phase p) const {
+    return p == Phase::kShortCircuit ? short_circuit : arc;
+  }
+  const RobustPhaseSearch& search(Phase p) const {
+    return p == Phase::kShortCircuit ? short_circuit_search : arc_search;
+  }
 };
 
 struct ControllerDesign {
@@ -131,6 +180,7 @@ struct ControllerDesign {
   ClosedLoopOptions closed_loop_options;
   double didt_tolerance = 0.05;
   std::optional<RobustnessResult> robustness;
+  std::optional<NominalBeside> nominal;  // --robust only
   bool meets_spec = false;
   std::string message;
 
@@ -157,7 +207,8 @@ PhaseDesign DesignPhase(const CircuitModel& model, Phase phase,
                         const ControllerDesignOptions& options = {});
 PhaseDesign EvaluatePhase(const CircuitModel& model, Phase phase,
                           const ControlSpec& spec, const PidGains& gains,
-                          const ControllerDesignOptions& options = {});
+                          const ControllerDesignOptions& options = {},
+                          const std::string& method = "given");
 // The phase designed for `target_settling_time_s` instead of the spec's
 // (a retune for the switched loop) and judged against `spec` as asked;
 // its method names the target.

@@ -69,6 +69,13 @@ struct PipelineOptions {
   // The closed-loop verification: simulated seconds and seed.
   double closed_loop_duration_s = 1.0;
   std::uint64_t seed = 1;
+  // The design (controller_design.h): --robust takes the minimax gains
+  // over the spec's scenarios for both phases; by default the robust design
+  // is taken for a phase whose nominal design fails a scenario (an
+  // undetermined parameter at its bound, a margin too thin for the
+  // converter's lag); --nominal-only never goes robust.
+  bool robust = false;
+  bool robust_fallback = true;
   // Go on to codegen and firmware with a design that misses its spec.
   bool allow_miss = false;
   bool quiet = false;
