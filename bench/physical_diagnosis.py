@@ -13,14 +13,16 @@ load (the cores, the 1-min load average before and after the runs).
 
 The rules are those of tests/ident/identification_diagnosis_test.cc, on
 model.json's keys (PHASE is short_circuit or arc):
-  neck          (short_circuit.diagnosis.time_in_phase.growing or .drift) and
-                a sentence of short_circuit.warnings containing "towards the
-                end of the short circuit"   (the test's Warns: a substring);
+  neck          short_circuit.diagnosis.time_in_phase.growing and a sentence
+                of short_circuit.warnings containing "towards the end of the
+                short circuit", or .drift and one containing "(a neck?)"
+                (the test's Warns: a substring);
   arc length    arc.diagnosis.spectrum.low_frequency_misfit and a sentence of
                 arc.warnings containing "at low frequency";
   inverter lag  (short_circuit.diagnosis.delay.significant or
                 arc.diagnosis.delay.significant) and a sentence of
-                arc.warnings or short_circuit.warnings containing "late";
+                arc.warnings or short_circuit.warnings containing "the
+                current follows E_W" (the delay's own sentence);
   any finding   (AnyFinding, the silence test's) in either phase:
                 spectrum.low_frequency_misfit, spectrum.high_frequency_misfit,
                 time_in_phase.drift, time_in_phase.growing, delay.significant.
@@ -57,7 +59,8 @@ def warns(phase, words):
 def named_neck(m):
     sc = m["short_circuit"]
     t = sc["diagnosis"]["time_in_phase"]
-    return (t["growing"] or t["drift"]) and warns(sc, "towards the end of the short circuit")
+    return ((t["growing"] and warns(sc, "towards the end of the short circuit")) or
+            (t["drift"] and warns(sc, "(a neck?)")))
 
 
 def named_arc_length(m):
@@ -68,13 +71,13 @@ def named_arc_length(m):
 def named_inverter_lag(m):
     sc, arc = m["short_circuit"], m["arc"]
     significant = sc["diagnosis"]["delay"]["significant"] or arc["diagnosis"]["delay"]["significant"]
-    return significant and (warns(arc, "late") or warns(sc, "late"))
+    return significant and delay_sentence(m)
 
 
 def delay_sentence(m):
-    # The delay's own sentence ("the current follows E_W N samples late"),
-    # which the test's "late" does not single out ("correlated" holds it).
-    return warns(m["short_circuit"], "follows E_W") or warns(m["arc"], "follows E_W")
+    # The delay's own sentence ("the current follows E_W N samples late").
+    return (warns(m["short_circuit"], "the current follows E_W") or
+            warns(m["arc"], "the current follows E_W"))
 
 
 RULES = {"neck": named_neck, "arc-length": named_arc_length, "inverter-lag": named_inverter_lag}
@@ -144,7 +147,6 @@ def main():
     print("|---|---|---|---|---|---|---|---|")
     effects_on = {"neck": "neck", "arc-length": "arc_voltage_length, stickout_resistance",
                   "inverter-lag": "inverter_lag, pwm_delay"}
-    lag_sentence = None
     for case, name in KINDS:
         right, poor, wrong, also, seen = 0, 0, [], {}, {}
         for r in runs.get(case, []):
@@ -163,21 +165,11 @@ def main():
             for k in kinds:
                 if k != case:
                     also[k] = also.get(k, 0) + 1
-            if case == "inverter-lag" and named_inverter_lag(m):
-                lag_sentence = (lag_sentence or 0) + delay_sentence(m)
         verdict = "yes" if right >= target else "**no**"
         also_text = ", ".join(f"{NAMES[k]} in {n}" for k, n in also.items()) or "-"
         print(f"| {name} | {effects_on[case]} | {right} of {seeds} | >= {target}: {verdict} | "
               f"{poor} | {also_text} | {'<br>'.join(f'{k} ({n})' for k, n in seen.items()) or '-'} | "
               f"{'<br>'.join(wrong) or '-'} |")
-    fits = [r["model"] for rs in runs.values() for r in rs if r["model"] is not None]
-    late_only = sum((warns(m["short_circuit"], "late") or warns(m["arc"], "late"))
-                    and not delay_sentence(m) for m in fits)
-    print()
-    print(f"The inverter-lag rule's substring \"late\" is also in \"correlated\": {late_only} of "
-          f"{len(fits)} fits here have a \"late\" without the delay's sentence (\"follows E_W ... "
-          f"late\"), so the rule comes down to delay.significant in either phase; of the "
-          f"inverter-lag logs named right, {lag_sentence or 0} have the delay's sentence.")
 
     print()
     print("False alarms: logs with no effect of the three kinds.")

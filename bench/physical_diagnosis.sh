@@ -23,17 +23,16 @@
 #    fit it refuses as unusable (exit 3) is taken again with
 #    --accept-poor-fit, and counted. bench/physical_diagnosis.py then
 #    decides from model.json, with the test's rules, which kinds are named:
-#      neck          (short_circuit.diagnosis.time_in_phase.growing or .drift)
-#                    and a short_circuit.warnings sentence containing
-#                    "towards the end of the short circuit";
+#      neck          short_circuit.diagnosis.time_in_phase.growing and a
+#                    short_circuit.warnings sentence containing "towards the
+#                    end of the short circuit", or .drift and one containing
+#                    "(a neck?)";
 #      arc length    arc.diagnosis.spectrum.low_frequency_misfit and an
 #                    arc.warnings sentence containing "at low frequency";
 #      inverter lag  (short_circuit.diagnosis.delay.significant or
-#                    arc.diagnosis.delay.significant) and a sentence of
-#                    arc.warnings or short_circuit.warnings containing
-#                    "late" (the test's substring, which "correlated" holds
-#                    as well: the .py says how many of these also have the
-#                    delay's own sentence, "follows E_W").
+#                    arc.diagnosis.delay.significant) and the delay's own
+#                    sentence ("the current follows E_W N samples late") in
+#                    either phase's warnings.
 #    The right kind is named when its rule holds (the test asks no more: the
 #    others may hold too; the table says when they do, and each log's
 #    findings). Target: at least 4 of 5 seeds (the test's

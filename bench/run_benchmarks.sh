@@ -62,6 +62,8 @@ PY
 [[ -x $root/bench/ident_accuracy.sh ]] && section "Identification accuracy and interval calibration (20 seeds per circuit)" "$root/bench/ident_accuracy.sh" "$build"
 # GMAW_BENCH_MEMORY_DURATIONS="400 4000" adds the 11-GB log (5 minutes).
 [[ -x $root/bench/memory.sh ]] && section "Memory on large logs (100 kHz, open loop)" "$root/bench/memory.sh" "$build" ${GMAW_BENCH_MEMORY_DURATIONS:-400}
+[[ -x $root/bench/physical_chain.sh ]] && section "The whole chain on the physical process (3 parameter sets x 5 seeds, nominal and robust)" "$root/bench/physical_chain.sh" "$build" 5
+[[ -x $root/bench/physical_diagnosis.sh ]] && section "The identification's diagnosis and speed on physical logs" "$root/bench/physical_diagnosis.sh" "$build" 5
 google_benchmark "Weld-log reader (Google Benchmark)" weld_log_bench
 google_benchmark "Process simulator and CSV writer" simulator_bench
 google_benchmark "Identification" identification_bench

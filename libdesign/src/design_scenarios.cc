@@ -165,7 +165,7 @@ std::vector<DesignScenario> DesignScenarios(const CircuitModel& nominal, Phase p
                                   kCircuitModelRanges.L_min_H, kCircuitModelRanges.L_max_H);
       add(ScenarioKind::kInductance,
           "cable L " + FormatDouble("%+.0f", 100 * sign * spec.cable_L_fraction) + " % (L = " +
-              WithUnit(L, "H") + ")")
+              WithUnit(L * 1e6, "uH") + ")")
           .model.known.L_H = L;
     }
   }

@@ -169,9 +169,12 @@ double RateThatMeets(const CircuitModel& model, Phase phase,
 
 namespace {
 
-// Steps 1 to 4 and the scenarios, at options.pid's Ms bound.
+// Steps 1 to 4 and the scenarios, at options.pid's Ms bound; without
+// `explain_miss`, a design that misses its settling time is returned as it
+// is (a candidate at a lower Ms bound: the fastest PID and the rate that
+// would meet are the first design's to say).
 PhaseDesign DesignPhaseOnce(const CircuitModel& model, Phase phase, const ControlSpec& spec,
-                            const ControllerDesignOptions& options) {
+                            const ControllerDesignOptions& options, bool explain_miss = true) {
   PhaseDesign d;
   d.phase = phase;
   d.continuous_design =
@@ -201,6 +204,10 @@ PhaseDesign DesignPhaseOnce(const CircuitModel& model, Phase phase, const Contro
   d.continuous_loop =
       AnalyseContinuousLoop(model, phase, d.gains, spec, options.verification);
   Judge(&d);
+  if (!d.discrete_loop.meets_settling && !explain_miss) {
+    d.message = Summary(d);
+    return d;
+  }
   if (!d.discrete_loop.meets_settling) {
     // The least-noise search found nothing within its margins: the
     // fastest PID at this rate, if it settles sooner, is the closer miss
@@ -242,7 +249,7 @@ PhaseDesign DesignPhase(const CircuitModel& model, Phase phase,
     if (!(ms < options.pid.max_peak_sensitivity)) continue;
     ControllerDesignOptions lower = options;
     lower.pid.max_peak_sensitivity = ms;
-    PhaseDesign candidate = DesignPhaseOnce(model, phase, spec, lower);
+    PhaseDesign candidate = DesignPhaseOnce(model, phase, spec, lower, false);
     if (candidate.meets_spec) {
       candidate.method += ", Ms <= " + FormatDouble("%g", ms) + " for the scenarios";
       candidate.message = Summary(candidate);

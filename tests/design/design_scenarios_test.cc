@@ -212,12 +212,14 @@ class ScenarioDesigns : public ::testing::Test {
     bound_model_ = new CircuitModel(ReadCircuitModel(path));
     ControllerDesignOptions options;
     options.uncertainty = ReadModelUncertainty(path);
-    options.robustness.models = 32;  // the corners: the Monte Carlo is not the subject here
+    options.assess_robustness = false;  // the Monte Carlo is not the subject here
     options.robust_fallback = false;
     nominal_ = new ControllerDesign(DesignController(*bound_model_, PaperSpec(), options));
     options.robust = true;
     robust_ = new ControllerDesign(DesignController(*bound_model_, PaperSpec(), options));
-    paper_ = new ControllerDesign(DesignController(PaperModel(), PaperSpec()));
+    ControllerDesignOptions paper;
+    paper.assess_robustness = false;
+    paper_ = new ControllerDesign(DesignController(PaperModel(), PaperSpec(), paper));
   }
   static void TearDownTestSuite() {
     for (ControllerDesign* d : {nominal_, robust_, paper_}) delete d;
@@ -294,7 +296,7 @@ TEST_F(ScenarioDesigns, TheFallbackTakesTheRobustGainsOnlyForThePhaseThatMisses)
   ControllerDesignOptions options;
   options.uncertainty =
       ReadModelUncertainty(dir_->File("model.json"));
-  options.robustness.models = 32;
+  options.assess_robustness = false;
   options.robust_fallback = true;
   const ControllerDesign d = DesignController(*bound_model_, PaperSpec(), options);
   ASSERT_TRUE(d.nominal.has_value());

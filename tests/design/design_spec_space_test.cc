@@ -35,11 +35,15 @@ using testing::kData;
 
 using testing::PaperModel;
 
-// The whole design, with a shorter closed loop and Monte Carlo.
+// The whole design, with a shorter closed loop and Monte Carlo, and a
+// robust search (the fallback for a phase that fails a scenario) of a
+// tenth of its budget: these sweeps ask that every spec designs or is
+// refused, in bounded time, not how good the minimax gets.
 ControllerDesignOptions QuickDesign() {
   ControllerDesignOptions options;
   options.closed_loop.duration_s = 0.1;
   options.robustness.models = 32;
+  options.robust_search.max_evaluations = 60;
   return options;
 }
 

@@ -97,7 +97,10 @@ TEST(IdentificationDiagnosis, StaysSilentOnTheCircuitsOwnLogs) {
 TEST(IdentificationDiagnosis, SaysTheMisfitChangesAlongTheShortCircuitWhenTheBridgeNecks) {
   const int count = CountDetections(Effect::kNeck, "neck", [](const ModelIdentification& id) {
     const ResidualTimeInPhase& t = id.short_circuit.diagnosis.time_in_phase;
-    return (t.growing || t.drift) && Warns(id.short_circuit, "towards the end of the short circuit");
+    // Either sentence: the misfit growing towards the end, or a drift read
+    // as the bridge changing.
+    return (t.growing && Warns(id.short_circuit, "towards the end of the short circuit")) ||
+           (t.drift && Warns(id.short_circuit, "(a neck?)"));
   });
   EXPECT_GE(count, kRequiredDetections);
 }
@@ -113,7 +116,10 @@ TEST(IdentificationDiagnosis, FindsTheCurrentFollowingEwLateBehindAnInverterLag)
   const int count = CountDetections(Effect::kInverterLag, "inverter lag", [](const ModelIdentification& id) {
     const ResidualDelay& sc = id.short_circuit.diagnosis.delay;
     const ResidualDelay& arc = id.arc.diagnosis.delay;
-    return (sc.significant || arc.significant) && (Warns(id.arc, "late") || Warns(id.short_circuit, "late"));
+    // The delay's own sentence ("late" alone is also in "correlated").
+    return (sc.significant || arc.significant) &&
+           (Warns(id.arc, "the current follows E_W") ||
+            Warns(id.short_circuit, "the current follows E_W"));
   });
   EXPECT_GE(count, kRequiredDetections);
 }
