@@ -222,7 +222,7 @@ def main():
             m["seed"], m["poor"] = int(seed), poor == "1"
             runs[key].append(m)
 
-    print(f"## The chain on the physical process: {seeds} seeds, open loop {open_s} s, "
+    print(f"The chain on the physical process: {seeds} seeds, open loop {open_s} s, "
           f"closed loop {closed_s} s")
     print()
     for name in dict.fromkeys(name for name, _ in order):

@@ -30,6 +30,20 @@ section() {  # title, command...: runs the command, keeps its output for the pag
   } >>"$work/page.md"
 }
 
+markdown_section() {  # title, command...: a command that prints markdown (tables), kept as it is
+  local title=$1
+  shift
+  echo "== $title" >&2
+  {
+    echo
+    echo "## $title"
+    echo
+    echo "\`${*/#$root\//}\`"
+    echo
+    "$@" 2>/dev/null | sed -e "s|$root/||g" -e "s|$work/||g"
+  } >>"$work/page.md"
+}
+
 google_benchmark() {  # title, program
   local program=$build/bench/$2
   [[ -x $program ]] || return 0
@@ -62,8 +76,8 @@ PY
 [[ -x $root/bench/ident_accuracy.sh ]] && section "Identification accuracy and interval calibration (20 seeds per circuit)" "$root/bench/ident_accuracy.sh" "$build"
 # GMAW_BENCH_MEMORY_DURATIONS="400 4000" adds the 11-GB log (5 minutes).
 [[ -x $root/bench/memory.sh ]] && section "Memory on large logs (100 kHz, open loop)" "$root/bench/memory.sh" "$build" ${GMAW_BENCH_MEMORY_DURATIONS:-400}
-[[ -x $root/bench/physical_chain.sh ]] && section "The whole chain on the physical process (3 parameter sets x 5 seeds, nominal and robust)" "$root/bench/physical_chain.sh" "$build" 5
-[[ -x $root/bench/physical_diagnosis.sh ]] && section "The identification's diagnosis and speed on physical logs" "$root/bench/physical_diagnosis.sh" "$build" 5
+[[ -x $root/bench/physical_chain.sh ]] && markdown_section "The whole chain on the physical process (3 parameter sets, one also with its lag in the spec, x 5 seeds; nominal and robust)" "$root/bench/physical_chain.sh" "$build" 5
+[[ -x $root/bench/physical_diagnosis.sh ]] && markdown_section "The identification's diagnosis and speed on physical logs" "$root/bench/physical_diagnosis.sh" "$build" 5
 google_benchmark "Weld-log reader (Google Benchmark)" weld_log_bench
 google_benchmark "Process simulator and CSV writer" simulator_bench
 google_benchmark "Identification" identification_bench
