@@ -2,11 +2,13 @@
 # The test command: installs what is missing, builds gmaw (with warnings as
 # errors) and runs every test; then the parts' suites under AddressSanitizer
 # and UndefinedBehaviorSanitizer (clang); then the readers' fuzzers (the weld log,
-# model, spec, gains and design JSON) for a bounded time shared among them
-# (GMAW_FUZZ_SECONDS, 60 s in all), with their past crash inputs as
-# regression tests. Each stage is a preset of CMakePresets.json, so a
-# developer can run any one alone (README: "The inner loop"). Prints how
-# long each stage took.
+# model, spec, gains and design JSON), built in the same sanitizer build (the
+# parts they read carry the fuzzer's coverage instrumentation there too),
+# for a bounded time shared among them (GMAW_FUZZ_SECONDS, 60 s in all),
+# with their past crash inputs as regression tests. Each stage is a preset
+# of CMakePresets.json, so a developer can run any one alone (README: "The
+# inner loop"; the fuzz preset builds the fuzzers alone). Prints how long
+# each stage took.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -41,12 +43,10 @@ stage_done "sanitizer tests"
 share=$(( fuzz_seconds / 6 ))
 (( share > 0 )) || share=1
 echo "== fuzzing the readers for about ${fuzz_seconds} s"
-cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz -j "$(nproc)"
 for reader in weld_log model spec gains design; do
   seconds=$share
   [[ $reader == weld_log ]] && seconds=$(( 2 * share ))
-  "$root/tests/fuzz/run_fuzzer.sh" "build/fuzz/tests/fuzz/fuzz_$reader" "$seconds"
+  "$root/tests/fuzz/run_fuzzer.sh" "build/sanitize/tests/fuzz/fuzz_$reader" "$seconds"
 done
 stage_done "fuzzing"
 

@@ -172,18 +172,22 @@ std::uint32_t RunClosedLoop(StepFunction&& step, RecordFunction&& record) {
 
 // The detector's guards on the target (phase_detector.h), driven by a
 // scripted weld rather than the plant: an arc, a short circuit whose
-// current rises at the ramp, a re-ignition at which it goes on rising (a
-// fast short-circuit loop masks the fall the gradient rule waits for),
-// then a short circuit that never ends (a wire stuck in the pool).
-// The control path must see the re-ignition from the voltage at the N_U-th
-// sample above the threshold and trip after N_sc samples of the stuck
-// short circuit, commanding duty 0.
+// current stays flat at first (a fast arc loop or a lagging converter
+// masks the rise the gradient rule waits for) and then rises at the ramp,
+// a re-ignition at which it goes on rising (a fast short-circuit loop masks
+// the fall), then a short circuit that never ends (a wire stuck in the
+// pool). The control path must see the onset from the voltage at the
+// N_S-th sample below the threshold, the re-ignition at the N_U-th sample
+// above it, and trip after N_sc samples of the stuck short circuit,
+// commanding duty 0.
 inline constexpr std::uint32_t kGuardArcEnd = 100;
+inline constexpr std::uint32_t kGuardFlatOnsetSamples = 20;
 inline constexpr std::uint32_t kGuardMaskedReignition = 300;
 inline constexpr std::uint32_t kGuardStuckOnset = 400;
 inline constexpr std::uint32_t kGuardSamples = 4000;
 
 struct GuardOutcome {
+  std::uint32_t masked_onset_sample = 0; // in the short circuit the first time
   std::uint32_t reignition_sample = 0;   // the control path back in the arc
   std::uint32_t stuck_onset_sample = 0;  // in the short circuit again
   std::uint32_t trip_sample = 0;         // tripped, compare 0
@@ -204,7 +208,7 @@ GuardOutcome RunGuardScenario(StepFunction&& step) {
       i_A -= 0.2f;  // -20 A/ms at 25 V
       u_V = 25.0f;
     } else if (k < kGuardMaskedReignition) {
-      i_A += 0.6f;  // +60 A/ms at 3 V
+      if (k >= kGuardArcEnd + kGuardFlatOnsetSamples) i_A += 0.6f;  // +60 A/ms at 3 V
       u_V = 3.0f;
     } else if (k < kGuardStuckOnset) {
       i_A += 0.6f;  // the arc is back, the current still rising
@@ -217,6 +221,9 @@ GuardOutcome RunGuardScenario(StepFunction&& step) {
                                        AdcCounts(u_V, kTestBoard.u_arc_V_per_count));
     const controller::ControlPhase now = path.controller().phase();
     if (now != phase) {
+      if (now == controller::ControlPhase::kShortCircuit && outcome.masked_onset_sample == 0) {
+        outcome.masked_onset_sample = k;
+      }
       if (now == controller::ControlPhase::kArc && outcome.reignition_sample == 0) {
         outcome.reignition_sample = k;
       }

@@ -18,6 +18,7 @@ int main() {
   });
   std::printf("phase_changes %u\n", static_cast<unsigned>(phase_changes));
   const GuardOutcome guard = RunGuardScenario(ControlStep);
+  std::printf("guard_masked_onset_sample %u\n", static_cast<unsigned>(guard.masked_onset_sample));
   std::printf("guard_reignition_sample %u\n", static_cast<unsigned>(guard.reignition_sample));
   std::printf("guard_stuck_onset_sample %u\n", static_cast<unsigned>(guard.stuck_onset_sample));
   std::printf("guard_trip_sample %u\n", static_cast<unsigned>(guard.trip_sample));

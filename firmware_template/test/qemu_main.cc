@@ -136,6 +136,7 @@ extern "C" void gmaw_main() {
   const GuardOutcome guard = RunGuardScenario(ControlStep);
 
   console.Line("phase_changes", phase_changes);
+  console.Line("guard_masked_onset_sample", guard.masked_onset_sample);
   console.Line("guard_reignition_sample", guard.reignition_sample);
   console.Line("guard_stuck_onset_sample", guard.stuck_onset_sample);
   console.Line("guard_trip_sample", guard.trip_sample);

@@ -138,11 +138,15 @@ TEST_F(FirmwareOnEmulatedCortexM4F, FollowsThePlantThroughEveryPhaseChange) {
   EXPECT_EQ(Value(*host_, "phase_changes"), kPlantPhaseChanges);
 }
 
-TEST_F(FirmwareOnEmulatedCortexM4F, SeesAMaskedReIgnitionFromTheVoltageAndTripsOnAStuckShortCircuit) {
+TEST_F(FirmwareOnEmulatedCortexM4F, SeesAMaskedOnsetAndReIgnitionFromTheVoltageAndTripsOnAStuckShortCircuit) {
   const controller::PhaseDetectorConfig& detector = gain_table::kControllerConfig.detector;
+  ASSERT_GT(detector.short_circuit_voltage_samples, 0u);
   ASSERT_GT(detector.reignition_voltage_samples, 0u);
   ASSERT_GT(detector.max_short_circuit_samples, 0u);
   for (const ProgramOutput* output : {target_, host_}) {
+    // The N_S-th sample under the threshold, the current still flat.
+    EXPECT_EQ(Value(*output, "guard_masked_onset_sample"),
+              kGuardArcEnd + detector.short_circuit_voltage_samples - 1);
     // The N_U-th sample at arc voltage, the current still rising.
     EXPECT_EQ(Value(*output, "guard_reignition_sample"),
               kGuardMaskedReignition + detector.reignition_voltage_samples - 1);

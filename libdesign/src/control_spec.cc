@@ -175,7 +175,8 @@ void ControlSpec::Validate() const {
       finite(w.short_circuit_gradient_A_per_s) &&
       w.short_circuit_gradient_A_per_s > 0 &&
       finite(w.arc_gradient_A_per_s) && w.arc_gradient_A_per_s <= 0 &&
-      w.reignition_voltage_samples >= 0 && finite(w.max_short_circuit_s) &&
+      w.reignition_voltage_samples >= 0 && w.short_circuit_voltage_samples >= 0 &&
+      finite(w.max_short_circuit_s) &&
       w.max_short_circuit_s >= 0 && finite(w.trip_current_A) && w.trip_current_A >= 0;
   if (!ok) {
     throw std::invalid_argument("ControlSpec is not usable: " + Describe(*this));
@@ -262,6 +263,10 @@ ControlSpec ReadControlSpec(const JsonNode& root) {
       w.reignition_voltage_samples =
           static_cast<int>(n->IntegerIn(0, kSpecRanges.reignition_voltage_samples_max));
     }
+    if (const auto n = switching->Find("short_circuit_voltage_samples")) {
+      w.short_circuit_voltage_samples =
+          static_cast<int>(n->IntegerIn(0, kSpecRanges.reignition_voltage_samples_max));
+    }
     if (const auto limit = FindSi(*switching, "max_short_circuit_s")) {
       w.max_short_circuit_s = limit->NonNegativeNumber();
       NumberInRange(*limit, 0, kSpecRanges.max_short_circuit_max_s, "s");
@@ -272,7 +277,8 @@ ControlSpec ReadControlSpec(const JsonNode& root) {
     }
     RejectUnknownKeys(*switching, {"u_arc_threshold_V", "gradient_filter_time_s",
                                    "short_circuit_gradient_A_per_s", "arc_gradient_A_per_s",
-                                   "reignition_voltage_samples", "max_short_circuit_s",
+                                   "reignition_voltage_samples",
+                                   "short_circuit_voltage_samples", "max_short_circuit_s",
                                    "trip_current_A"});
   }
   if (const auto health = root.Find("loop_health")) {
@@ -375,6 +381,7 @@ nlohmann::ordered_json ControlSpecToJson(const ControlSpec& spec) {
       spec.switching.short_circuit_gradient_A_per_s;
   switching["arc_gradient_A_per_s"] = spec.switching.arc_gradient_A_per_s;
   switching["reignition_voltage_samples"] = spec.switching.reignition_voltage_samples;
+  switching["short_circuit_voltage_samples"] = spec.switching.short_circuit_voltage_samples;
   switching["max_short_circuit_s"] = spec.switching.max_short_circuit_s;
   switching["trip_current_A"] = spec.switching.trip_current_A;
   auto& health = json["loop_health"];

@@ -43,6 +43,7 @@ std::string Describe(const ControllerConfig& c) {
       << c.detector.short_circuit_gradient_A_per_s
       << ", arc_gradient_A_per_s = " << c.detector.arc_gradient_A_per_s
       << ", reignition_voltage_samples = " << c.detector.reignition_voltage_samples
+      << ", short_circuit_voltage_samples = " << c.detector.short_circuit_voltage_samples
       << ", max_short_circuit_samples = " << c.detector.max_short_circuit_samples
       << ", trip_current_A = " << c.detector.trip_current_A << "}";
   return out.str();
@@ -114,6 +115,8 @@ ControllerConfig MakeControllerConfig(const SwitchedPidGains& gains,
       static_cast<float>(switching.arc_gradient_A_per_s);
   config.detector.reignition_voltage_samples =
       static_cast<std::uint32_t>(switching.reignition_voltage_samples);
+  config.detector.short_circuit_voltage_samples =
+      static_cast<std::uint32_t>(switching.short_circuit_voltage_samples);
   config.detector.max_short_circuit_samples = static_cast<std::uint32_t>(
       std::llround(switching.max_short_circuit_s * spec.control_rate_Hz));
   config.detector.trip_current_A = static_cast<float>(switching.trip_current_A);
@@ -145,6 +148,7 @@ nlohmann::ordered_json ControllerConfigToJson(const ControllerConfig& config) {
       static_cast<double>(d.short_circuit_gradient_A_per_s);
   detector["arc_gradient_A_per_s"] = static_cast<double>(d.arc_gradient_A_per_s);
   detector["reignition_voltage_samples"] = d.reignition_voltage_samples;
+  detector["short_circuit_voltage_samples"] = d.short_circuit_voltage_samples;
   detector["max_short_circuit_samples"] = d.max_short_circuit_samples;
   detector["trip_current_A"] = static_cast<double>(d.trip_current_A);
   return json;
@@ -180,8 +184,8 @@ ControllerConfig ControllerConfigFromJson(const JsonNode& node) {
   const JsonNode detector = node.At("detector");
   RejectUnknownKeys(detector, {"u_arc_threshold_V", "gradient_a", "gradient_b_per_s",
                                "short_circuit_gradient_A_per_s", "arc_gradient_A_per_s",
-                               "reignition_voltage_samples", "max_short_circuit_samples",
-                               "trip_current_A"});
+                               "reignition_voltage_samples", "short_circuit_voltage_samples",
+                               "max_short_circuit_samples", "trip_current_A"});
   auto& d = config.detector;
   d.u_arc_threshold_V = ExactFloat(detector.At("u_arc_threshold_V"));
   d.gradient_a = ExactFloat(detector.At("gradient_a"));
@@ -193,6 +197,9 @@ ControllerConfig ControllerConfigFromJson(const JsonNode& node) {
   // detector's defaults (phase_detector.h).
   if (const auto n = detector.Find("reignition_voltage_samples")) {
     d.reignition_voltage_samples = static_cast<std::uint32_t>(n->IntegerIn(0, kMaxUint32));
+  }
+  if (const auto n = detector.Find("short_circuit_voltage_samples")) {
+    d.short_circuit_voltage_samples = static_cast<std::uint32_t>(n->IntegerIn(0, kMaxUint32));
   }
   if (const auto n = detector.Find("max_short_circuit_samples")) {
     d.max_short_circuit_samples = static_cast<std::uint32_t>(n->IntegerIn(0, kMaxUint32));
@@ -241,6 +248,8 @@ std::string FirstControllerConfigDifference(const ControllerConfig& a,
   compare("detector.arc_gradient_A_per_s", x.arc_gradient_A_per_s, y.arc_gradient_A_per_s);
   compare("detector.reignition_voltage_samples", x.reignition_voltage_samples,
           y.reignition_voltage_samples);
+  compare("detector.short_circuit_voltage_samples", x.short_circuit_voltage_samples,
+          y.short_circuit_voltage_samples);
   compare("detector.max_short_circuit_samples", x.max_short_circuit_samples,
           y.max_short_circuit_samples);
   compare("detector.trip_current_A", x.trip_current_A, y.trip_current_A);

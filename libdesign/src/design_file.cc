@@ -48,7 +48,7 @@ Json SearchToJson(const PidDesignResult& r) {
   return j;
 }
 
-Json RobustToJson(const NominalBeside& nominal, const ControlSpec& spec);
+Json RobustToJson(const NominalBeside& nominal);
 
 Json ClosedLoopToJson(const ControllerDesign& design) {
   Json j;
@@ -82,14 +82,14 @@ void PutVerdict(const ControllerDesign& design, Json* j) {
   (*j)["controller"] = ControllerConfigToJson(design.controller);
   if (design.closed_loop) (*j)["closed_loop"] = ClosedLoopToJson(design);
   if (design.robustness) (*j)["robustness"] = RobustnessToJson(*design.robustness);
-  if (design.nominal) (*j)["robust"] = RobustToJson(*design.nominal, design.spec);
+  if (design.nominal) (*j)["robust"] = RobustToJson(*design.nominal);
   (*j)["meets_spec"] = design.meets_spec;
   (*j)["message"] = design.message;
 }
 
 // $.robust: per phase the minimax search and the nominal design it
 // started from (its gains, figures and scenarios), and the nominal verdict.
-Json RobustToJson(const NominalBeside& nominal, const ControlSpec& spec) {
+Json RobustToJson(const NominalBeside& nominal) {
   Json j;
   for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
     const PhaseDesign& d = nominal.phase(p);
@@ -103,7 +103,6 @@ Json RobustToJson(const NominalBeside& nominal, const ControlSpec& spec) {
     n["meets_spec"] = d.meets_spec;
     n["message"] = d.message;
   }
-  (void)spec;
   j["nominal_meets_spec"] = nominal.meets_spec;
   j["nominal_message"] = nominal.message;
   return j;

@@ -5,6 +5,7 @@
 #include "gmaw/controller/phase_detector.h"
 
 #include <cmath>
+#include <cstdint>
 
 #include <gtest/gtest.h>
 
@@ -17,8 +18,11 @@ constexpr double kShortCircuitGradient_A_per_s = 30000;
 constexpr double kArcVoltage_V = 28.0;      // E_ac + R_arc i at about 190 A
 constexpr double kShortCircuitVoltage_V = 2.0;
 
-PhaseDetector MakeDetector() {
+// `short_circuit_voltage_samples` N_S: the voltage rule's (phase_detector.h)
+// default, or 0 for the paper's gradient rule alone.
+PhaseDetector MakeDetector(std::uint32_t short_circuit_voltage_samples = 3) {
   PhaseDetectorConfig config;
+  config.short_circuit_voltage_samples = short_circuit_voltage_samples;
   config.u_arc_threshold_V = 14.4f;
   SetGradientFilter(config, kFilterTime_s, kDetectorSampleTime_s);
   config.short_circuit_gradient_A_per_s =
@@ -88,8 +92,8 @@ TEST(PhaseDetector, DetectsReIgnitionWhenTheGradientTurnsNegative) {
   EXPECT_EQ(detector.phase(), ControlPhase::kArc);
 }
 
-TEST(PhaseDetector, AVoltageDipInTheArcWithoutARisingCurrentIsNoShortCircuit) {
-  PhaseDetector detector = MakeDetector();
+TEST(PhaseDetector, AVoltageDipInTheArcWithoutARisingCurrentIsNoShortCircuitByThePapersRule) {
+  PhaseDetector detector = MakeDetector(0);
   double current = 200;
   detector.Reset(ControlPhase::kArc, static_cast<float>(current));
   EXPECT_EQ(Feed(detector, &current, -20000, 10.0, 30), -1);
@@ -117,7 +121,7 @@ TEST(PhaseDetector, AFallingCurrentInsideAShortCircuitDoesNotEndIt) {
 TEST(PhaseDetector, SlightlyPositiveGradientBelowThresholdIsNotSignificant) {
   // A current rising at a third of G_sc under a low voltage is not yet a
   // short circuit: the paper asks for a significantly positive gradient.
-  PhaseDetector detector = MakeDetector();
+  PhaseDetector detector = MakeDetector(0);
   double current = 200;
   detector.Reset(ControlPhase::kArc, static_cast<float>(current));
   EXPECT_EQ(Feed(detector, &current, kShortCircuitGradient_A_per_s / 3,
@@ -146,6 +150,37 @@ TEST(PhaseDetectorGuards, SeesReIgnitionFromTheVoltageWhenTheCurrentKeepsRising)
   EnterShortCircuit(detector, &current);
   EXPECT_EQ(Feed(detector, &current, 60000, kArcVoltage_V, 10), 2)
       << "the third consecutive sample above U_th (N_U = 3) ends the short circuit";
+  EXPECT_EQ(detector.phase(), ControlPhase::kArc);
+}
+
+TEST(PhaseDetectorGuards, SeesAShortCircuitFromTheVoltageWhenTheArcLoopHoldsTheCurrentFlat) {
+  // A fast arc loop (or a lagging converter) holds the current at the
+  // bridge's onset: the gradient stays below G_sc, the voltage is down.
+  PhaseDetector detector = MakeDetector();
+  double current = 150;
+  detector.Reset(ControlPhase::kArc, static_cast<float>(current));
+  ASSERT_EQ(Feed(detector, &current, -20000, kArcVoltage_V, 20), -1);
+  EXPECT_EQ(Feed(detector, &current, 0, kShortCircuitVoltage_V, 10), 2)
+      << "the third consecutive sample below U_th (N_S = 3) begins the short circuit";
+  EXPECT_EQ(detector.phase(), ControlPhase::kShortCircuit);
+}
+
+TEST(PhaseDetectorGuards, WithoutTheVoltageRuleAFlatCurrentHidesTheShortCircuit) {
+  PhaseDetector detector = MakeDetector(0);
+  double current = 150;
+  detector.Reset(ControlPhase::kArc, static_cast<float>(current));
+  EXPECT_EQ(Feed(detector, &current, 0, kShortCircuitVoltage_V, 100), -1);
+  EXPECT_EQ(detector.phase(), ControlPhase::kArc);
+}
+
+TEST(PhaseDetectorGuards, AVoltageDipShorterThanNSamplesDoesNotBeginAShortCircuit) {
+  PhaseDetector detector = MakeDetector();
+  double current = 200;
+  detector.Reset(ControlPhase::kArc, static_cast<float>(current));
+  for (int dip = 0; dip < 5; ++dip) {
+    EXPECT_EQ(Feed(detector, &current, -20000, 10.0, 2), -1);
+    EXPECT_EQ(Feed(detector, &current, -20000, kArcVoltage_V, 3), -1);
+  }
   EXPECT_EQ(detector.phase(), ControlPhase::kArc);
 }
 

@@ -187,6 +187,7 @@ TEST_F(ClosedLoopTest, NoiseFreeTheDetectorFollowsEverySwitchPromptly) {
 TEST_F(ClosedLoopTest, ADetectorThatNeverSeesAShortCircuitMissesThemAll) {
   ControllerConfig blind = table_;
   blind.detector.short_circuit_gradient_A_per_s = 1e12f;
+  blind.detector.short_circuit_voltage_samples = 0;  // nor from the voltage
   const ClosedLoopSimulation simulation = SimulateClosedLoop(model_, blind, Options());
   const std::size_t onsets = static_cast<std::size_t>(
       std::count_if(simulation.switches.begin(), simulation.switches.end(),

@@ -90,11 +90,17 @@ TEST(ControllerDesign, AGradientThresholdAtHalfTheRampMissesOnsetsOfLowArcVoltag
   // at half of it (30 A/ms) a model whose arc voltage is low lets the
   // arc's PID cut E_W before the filtered gradient gets there, and the
   // short circuit runs on the arc's gains and ramp, off by far more than
-  // 5 %.
+  // 5 %, when the gradient rule is alone (the paper's); the voltage rule
+  // (N_S samples below the threshold) sees those onsets.
   ControlSpec spec = PaperSpec();
   spec.switching.short_circuit_gradient_A_per_s = 0.5 * spec.short_circuit.ramp_A_per_s;
   ControllerDesignOptions options;
   options.simulate_closed_loop = false;  // the Monte Carlo's own runs suffice
+  const ControllerDesign guarded = DesignController(PaperModel(), spec, options);
+  ASSERT_TRUE(guarded.robustness.has_value());
+  EXPECT_EQ(guarded.robustness->short_circuit.models_missing_detections, 0u);
+  EXPECT_LE(std::abs(guarded.robustness->arc.worst_didt_error), kMonteCarloDidtTolerance);
+  spec.switching.short_circuit_voltage_samples = 0;
   const ControllerDesign d = DesignController(PaperModel(), spec, options);
   ASSERT_TRUE(d.robustness.has_value());
   EXPECT_GT(d.robustness->short_circuit.models_missing_detections, 0u);

@@ -23,7 +23,6 @@ namespace gmaw {
 namespace {
 
 using ::testing::HasSubstr;
-using ::testing::Not;
 
 // A folder of this process's own for the model files written here.
 class ModelFolder {
@@ -201,6 +200,36 @@ TEST(DesignScenarios, ListsTheUnmodelledDynamicsThenTheModelsUncertainty) {
   EXPECT_TRUE(DesignScenarios(model, Phase::kShortCircuit, none, u).empty());
 }
 
+TEST(RobustPhasePid, NeverEndsWorseThanItsStartWithinItsBudget) {
+  // A small budget: the search's bookkeeping, not how far it gets (the
+  // designs below, in the release build, show that).
+  const ControlSpec spec = PaperSpec();
+  const PidGains start = DesignPhase(PaperModel(), Phase::kShortCircuit, spec).gains;
+  RobustSearchOptions options;
+  options.max_evaluations = 20;
+  const RobustPhaseSearch search = RobustPhasePid(PaperModel(), Phase::kShortCircuit, spec, {},
+                                                  start, PidDesignOptions{}, options);
+  EXPECT_EQ(search.scenarios, 8);
+  EXPECT_DOUBLE_EQ(search.start.Kp, start.Kp);
+  EXPECT_LE(search.cost, search.start_cost);
+  EXPECT_GT(search.evaluations, 0);
+  // Two starts (the nominal gains and half their Kp), each within its budget.
+  EXPECT_LE(search.evaluations, 2 * options.max_evaluations);
+  EXPECT_NO_THROW(search.gains.Validate());
+  // J of the result as RobustCost computes it is what the search reports.
+  EXPECT_DOUBLE_EQ(RobustCost(PaperModel(), Phase::kShortCircuit, spec,
+                              DesignScenarios(PaperModel(), Phase::kShortCircuit,
+                                              spec.scenarios, {}),
+                              search.gains, PidDesignOptions{}, options.analysis),
+                   search.cost);
+}
+
+// Three designs and two minimax searches at full budget: the release
+// build's (under the sanitizers every design of the other suites runs the
+// scenarios, and the search above its code).
+#if !defined(GMAW_SANITIZER_BUILD)
+using ::testing::Not;
+
 // The same fixture designs for the sample log's identified model (R2 at
 // its bound), nominally and robustly.
 class ScenarioDesigns : public ::testing::Test {
@@ -306,6 +335,7 @@ TEST_F(ScenarioDesigns, TheFallbackTakesTheRobustGainsOnlyForThePhaseThatMisses)
   EXPECT_DOUBLE_EQ(d.arc.gains.Kp, nominal_->arc.gains.Kp);
   EXPECT_THAT(d.message, HasSubstr("the robust design is taken because"));
 }
+#endif  // !GMAW_SANITIZER_BUILD
 
 }  // namespace
 }  // namespace gmaw

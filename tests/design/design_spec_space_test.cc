@@ -103,13 +103,13 @@ Outcome Design(const nlohmann::json& spec_json, std::string* detail) {
 
 // Under AddressSanitizer each design runs several times slower: the
 // sanitizer stage, which looks for memory and undefined-behaviour faults
-// rather than for a rate or spec that misses, takes the first sixth of the
-// same seeded draws, and of the rates those that take the log's every
+// rather than for a rate or spec that misses, takes the first twelfth of
+// the same seeded draws, and of the rates those that take the log's every
 // path (45 kHz: the log at the control rate below 50 kHz, which 50 kHz
 // does not divide; 200 kHz: a log every 4th period); a rate that misses
 // and retunes is the next test's 20 kHz.
 #if defined(GMAW_SANITIZER_BUILD)
-constexpr int kRandomSpecs = 4;
+constexpr int kRandomSpecs = 2;
 constexpr double kControlRates_Hz[] = {45e3, 200e3};
 #else
 constexpr int kRandomSpecs = 24;
@@ -186,8 +186,10 @@ TEST(DesignSpecEdges, AnArcFloorAtOrAboveTheReignitionCurrentIsAMissNotACrash) {
 TEST(DesignSpecEdges, AMissedShortCircuitOnsetInTheMonteCarloIsAMissThatSaysWhatToChange) {
   ControlSpec spec = ReadControlSpec(kData + "spec-paper.json");
   // Half the ramp: a process whose arc voltage is 30 % below the model's
-  // lets the arc's PID cut E_W before the gradient gets there.
+  // lets the arc's PID cut E_W before the gradient gets there, when the
+  // gradient rule is alone (the voltage rule, N_S, would see the bridge).
   spec.switching.short_circuit_gradient_A_per_s = 30000;
+  spec.switching.short_circuit_voltage_samples = 0;
   const ControllerDesign design = DesignController(PaperModel(), spec);
   ASSERT_TRUE(design.robustness);
   ASSERT_GT(design.robustness->short_circuit.models_missing_detections, 0u);

@@ -166,6 +166,8 @@ TemplateValues GainTableValues(const GainTableSource& source, const MachineDescr
   PutFloat(values, "overcurrent_trip_A", static_cast<float>(machine.overcurrent_trip_A));
   for (const auto& [name, samples] :
        {std::pair{"detector_reignition_voltage_samples", c.detector.reignition_voltage_samples},
+        std::pair{"detector_short_circuit_voltage_samples",
+                  c.detector.short_circuit_voltage_samples},
         std::pair{"detector_max_short_circuit_samples", c.detector.max_short_circuit_samples}}) {
     values[name] = std::to_string(samples) + "u";
     values[std::string(name) + "_decimal"] = std::to_string(samples);

@@ -29,6 +29,9 @@
 //                                     threshold, and the short circuit is
 //                                     run on the arc's gains
 //   "arc_gradient_A_per_s"            G_arc, "turns negative", default 0
+//   "short_circuit_voltage_samples"   N_S: u_arc below the threshold for this
+//                                     many samples begins a short circuit
+//                                     without the gradient (0: off), default 3
 //   "reignition_voltage_samples"      N_U: u_arc above the threshold for this
 //                                     many samples ends a short circuit
 //                                     without the gradient (0: off), default 3
@@ -62,6 +65,7 @@
 //   short_circuit_gradient_A_per_s  [1, 1e7] A/s
 //   arc_gradient_A_per_s         [-1e7, 0] A/s
 //   reignition_voltage_samples   an integer in [0, 64]
+//   short_circuit_voltage_samples  an integer in [0, 64]
 //   max_short_circuit_s          [0, 1] s
 //   trip_current_A               [0, 10000] A
 //   scenarios.extra_delay_samples   an integer in [0, 16] (0: none)
@@ -142,6 +146,7 @@ struct SwitchingSpec {
   double short_circuit_gradient_A_per_s = 15000;
   double arc_gradient_A_per_s = 0;
   int reignition_voltage_samples = 3;  // N_U, 0: off (phase_detector.h)
+  int short_circuit_voltage_samples = 3;  // N_S, 0: off
   double max_short_circuit_s = 20e-3;  // N_sc T, 0: off
   double trip_current_A = 800;         // I_trip, 0: off
 };

@@ -22,8 +22,9 @@
 //                   "short_circuit_gradient_A_per_s": ,
 //                   "arc_gradient_A_per_s": ,
 //                   "reignition_voltage_samples": N_U,   (integers;
-//                   "max_short_circuit_samples": N_sc,    absent: the
-//                   "trip_current_A": } }                 detector's defaults)
+//                   "short_circuit_voltage_samples": N_S, absent: the
+//                   "max_short_circuit_samples": N_sc,    detector's
+//                   "trip_current_A": } }                 defaults)
 //
 // The meaning of each coefficient: discrete_pid.h (P, I, D difference
 // equations), ramp_reference.h, phase_detector.h.

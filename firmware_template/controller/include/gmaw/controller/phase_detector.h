@@ -29,6 +29,19 @@
 //
 //   short circuit -> arc:  u_arc >= U_th for N_U consecutive samples
 //                          (N_U = reignition_voltage_samples; 0: off)
+//
+// and the same holds the other way: a fast arc loop (or a slow converter)
+// holds the current at the start of a short circuit, so the gradient does
+// not rise to G_sc and the short circuit would run on the arc's gains
+// (seen on a physical process with a 50 us converter lag: onsets entered
+// 3.4 ms late). So the voltage alone also begins one:
+//
+//   arc -> short circuit:  u_arc < U_th for N_S consecutive samples
+//                          (N_S = short_circuit_voltage_samples; 0: off)
+//
+// (in the arc u_arc = E_ac + R_arc i, some volts above U_th; in a short
+// circuit R_1 i + v_c, a few volts: N_S samples below the threshold are a
+// bridge, not the arc's noise).
 //   trip:  i_k > I_trip (trip_current_A; 0: off), or a short circuit
 //          longer than N_sc samples (max_short_circuit_samples; 0: off)
 //
@@ -39,7 +52,7 @@
 // gradient's delay on a fast loop); N_sc = 2000 (20 ms at 100 kHz: the
 // paper's short circuits last 2.5 +/- 0.6 ms, one that lasts eight times
 // that is a stub of the wire in the pool or a missed re-ignition);
-// I_trip = 800 A (above the paper's short-circuit peaks of about 500 A,
+// N_S = 3 (as N_U); I_trip = 800 A (above the paper's short-circuit peaks of about 500 A,
 // below the current ADC's 1024 A full scale, where the current is no
 // longer measured).
 
@@ -56,6 +69,7 @@ struct PhaseDetectorConfig {
   float short_circuit_gradient_A_per_s = 0.0f;  // G_sc > 0
   float arc_gradient_A_per_s = 0.0f;            // G_arc <= 0
   std::uint32_t reignition_voltage_samples = 3;   // N_U, 0: off
+  std::uint32_t short_circuit_voltage_samples = 3;  // N_S, 0: off
   std::uint32_t max_short_circuit_samples = 2000; // N_sc, 0: off
   float trip_current_A = 800.0f;                  // I_trip, 0: off
 };
@@ -85,6 +99,7 @@ class PhaseDetector {
     previous_current_A_ = i_w_A;
     gradient_A_per_s_ = 0.0f;
     above_samples_ = 0;
+    below_samples_ = 0;
     short_circuit_samples_ = 0;
     tripped_ = false;
   }
@@ -102,9 +117,12 @@ class PhaseDetector {
     }
     const bool below = u_arc_V < config_.u_arc_threshold_V;
     above_samples_ = below ? 0u : above_samples_ + 1u;
+    below_samples_ = below ? below_samples_ + 1u : 0u;
     if (phase_ == ControlPhase::kArc) {
       if (below &&
-          gradient_A_per_s_ > config_.short_circuit_gradient_A_per_s) {
+          (gradient_A_per_s_ > config_.short_circuit_gradient_A_per_s ||
+           (config_.short_circuit_voltage_samples > 0 &&
+            below_samples_ >= config_.short_circuit_voltage_samples))) {
         phase_ = ControlPhase::kShortCircuit;
         short_circuit_samples_ = 0;
         return true;
@@ -136,6 +154,7 @@ class PhaseDetector {
   float previous_current_A_ = 0.0f;
   float gradient_A_per_s_ = 0.0f;
   std::uint32_t above_samples_ = 0;          // consecutive u_arc >= U_th
+  std::uint32_t below_samples_ = 0;          // consecutive u_arc < U_th
   std::uint32_t short_circuit_samples_ = 0;  // since the onset was detected
   bool tripped_ = false;
 };
