@@ -319,6 +319,7 @@ ControlSpec ReadControlSpec(const JsonNode& root) {
       c.cable_L_fraction = f->NonNegativeNumber();
       NumberInRange(*f, 0, kSpecRanges.cable_L_fraction_max, "");
     }
+    if (const auto b = scenarios->Find("combined")) c.combined = b->Boolean();
     if (const auto b = scenarios->Find("parameter_intervals")) c.parameter_intervals = b->Boolean();
     if (const auto n = scenarios->Find("undetermined_points")) {
       c.undetermined_points =
@@ -339,7 +340,7 @@ ControlSpec ReadControlSpec(const JsonNode& root) {
     }
     RejectUnknownKeys(*scenarios,
                       {"extra_delay_samples", "converter_lag_s", "sensor_lag_s",
-                       "cable_L_H", "cable_L_fraction", "parameter_intervals", "undetermined_points",
+                       "cable_L_H", "cable_L_fraction", "combined", "parameter_intervals", "undetermined_points",
                        "peak_sensitivity_max", "settling_time_factor_max",
                        "ramp_rate_error_max"});
   }
@@ -400,6 +401,7 @@ nlohmann::ordered_json ScenarioSpecToJson(const ScenarioSpec& c) {
   json["sensor_lag_s"] = c.sensor_lag_s;
   json["cable_L_H"] = c.cable_L_H;
   json["cable_L_fraction"] = c.cable_L_fraction;
+  json["combined"] = c.combined;
   json["parameter_intervals"] = c.parameter_intervals;
   json["undetermined_points"] = c.undetermined_points;
   json["peak_sensitivity_max"] = c.peak_sensitivity_max;

@@ -76,6 +76,7 @@ const char* ScenarioKindName(ScenarioKind kind) {
     case ScenarioKind::kConverterLag: return "converter lag";
     case ScenarioKind::kSensorLag: return "sensor lag";
     case ScenarioKind::kInductance: return "inductance";
+    case ScenarioKind::kCombined: return "combined";
     case ScenarioKind::kParameterInterval: return "parameter interval";
     case ScenarioKind::kUndeterminedParameter: return "undetermined parameter";
   }
@@ -168,6 +169,24 @@ std::vector<DesignScenario> DesignScenarios(const CircuitModel& nominal, Phase p
               WithUnit(L * 1e6, "uH") + ")")
           .model.known.L_H = L;
     }
+  }
+  if (spec.combined) {
+    const auto longest = [](const std::vector<double>& lags) {
+      return lags.empty() ? 0.0 : *std::max_element(lags.begin(), lags.end());
+    };
+    DesignScenario& s = add(ScenarioKind::kCombined, "all at once");
+    s.extra_delay_samples = spec.extra_delay_samples;
+    s.converter_lag_s = longest(spec.converter_lag_s);
+    s.sensor_lag_s = longest(spec.sensor_lag_s);
+    s.model.known.L_H =
+        std::clamp(nominal.known.L_H - spec.cable_L_fraction * spec.cable_L_H,
+                   kCircuitModelRanges.L_min_H, kCircuitModelRanges.L_max_H);
+    std::ostringstream name;
+    name << "all at once (" << s.extra_delay_samples << " more sample(s), converter lag "
+         << FormatMicroseconds(s.converter_lag_s) << ", sensor lag "
+         << FormatMicroseconds(s.sensor_lag_s) << ", L = " << WithUnit(s.model.known.L_H * 1e6, "uH")
+         << ")";
+    s.name = name.str();
   }
   for (const ParameterUncertainty& p : uncertainty.phase(phase)) {
     const ParameterRange range = RangeOf(p.name);

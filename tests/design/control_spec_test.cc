@@ -130,7 +130,7 @@ TEST(ControlSpec, ReadsTheScenariosOrTheirDefaultsAndRefusesOthers) {
       "scenarios": { )" + scenarios + " } }";
   };
   const ControlSpec asked = ParseSpec(with(R"("extra_delay_samples": 2,
-      "converter_lag_s": [15e-6], "sensor_lag_s": [], "cable_L_H": 10e-6, "cable_L_fraction": 0.2,
+      "converter_lag_s": [15e-6], "sensor_lag_s": [], "cable_L_H": 10e-6, "cable_L_fraction": 0.2, "combined": true,
       "parameter_intervals": false, "undetermined_points": 3, "peak_sensitivity_max": 2.5,
       "settling_time_factor_max": 2, "ramp_rate_error_max": 0.05)"));
   EXPECT_EQ(asked.scenarios.extra_delay_samples, 2);
@@ -140,6 +140,8 @@ TEST(ControlSpec, ReadsTheScenariosOrTheirDefaultsAndRefusesOthers) {
   EXPECT_DOUBLE_EQ(asked.scenarios.cable_L_H, 10e-6);
   EXPECT_EQ(asked.scenarios.cable_L_fraction, 0.2);
   EXPECT_FALSE(asked.scenarios.parameter_intervals);
+  EXPECT_TRUE(asked.scenarios.combined);
+  EXPECT_FALSE(defaults.scenarios.combined);
   EXPECT_EQ(asked.scenarios.undetermined_points, 3);
   EXPECT_EQ(asked.scenarios.peak_sensitivity_max, 2.5);
   EXPECT_EQ(asked.scenarios.settling_time_factor_max, 2);

@@ -190,6 +190,16 @@ TEST(DesignScenarios, ListsTheUnmodelledDynamicsThenTheModelsUncertainty) {
   EXPECT_EQ(sc[15].kind, ScenarioKind::kParameterInterval);
   EXPECT_DOUBLE_EQ(sc[16].model.short_circuit.C_F, 3.0);
   EXPECT_EQ(DesignScenarios(model, Phase::kArc, spec, u).size(), 8u + 4u);
+  // All of the dynamics at once, after the cable's L: the worst of each.
+  ScenarioSpec together;
+  together.combined = true;
+  const std::vector<DesignScenario> with = DesignScenarios(model, Phase::kArc, together, u);
+  ASSERT_EQ(with.size(), 8u + 1u + 4u);
+  EXPECT_EQ(with[8].kind, ScenarioKind::kCombined);
+  EXPECT_EQ(with[8].extra_delay_samples, 1);
+  EXPECT_DOUBLE_EQ(with[8].converter_lag_s, 30e-6);
+  EXPECT_DOUBLE_EQ(with[8].sensor_lag_s, 20e-6);
+  EXPECT_DOUBLE_EQ(with[8].model.known.L_H, model.known.L_H - 0.5 * together.cable_L_H);
   ScenarioSpec none;
   none.extra_delay_samples = 0;
   none.converter_lag_s.clear();

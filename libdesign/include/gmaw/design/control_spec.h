@@ -72,6 +72,7 @@
 //   scenarios.converter_lag_s, .sensor_lag_s  up to 8 lags, each in (0, 1e-3] s
 //   scenarios.cable_L_H             [0, 1e-3] H (0: none)
 //   scenarios.cable_L_fraction      [0, 1] (0: none)
+//   scenarios.combined              true or false
 //   scenarios.parameter_intervals   true or false
 //   scenarios.undetermined_points   an integer in [0, 16] (0: none)
 //   scenarios.peak_sensitivity_max  [1.1, 100]
@@ -193,6 +194,12 @@ struct LoopHealthSpec {
 //                         the cable is laid out: a loop of 2 x 10 m of
 //                         welding cable has about 1 uH per metre laid apart,
 //                         a fraction of that coiled or bundled);
+//   combined              false: also one scenario with all of them at once
+//                         (the extra delay, the longest converter and sensor
+//                         lags, the cable's L at its lowest): a machine has
+//                         them together, and a slow converter's lag with a
+//                         PWM delay and a slow sensor can make a loop ring
+//                         that passes each alone;
 //   parameter_intervals   true: each identified parameter at both ends of
 //                         its 95 % interval (model.json's ci95), when known;
 //   undetermined_points   5: a parameter the logs did not determine
@@ -218,6 +225,7 @@ struct ScenarioSpec {
   std::vector<double> sensor_lag_s = {5e-6, 20e-6};
   double cable_L_H = 20e-6;
   double cable_L_fraction = 0.5;
+  bool combined = false;
   bool parameter_intervals = true;
   int undetermined_points = 5;
   double peak_sensitivity_max = 3.0;

@@ -18,6 +18,8 @@
 //     controller sees it: the settling judged is the measured current's);
 //   - L -/+ f L_cable (cable_L_fraction, cable_L_H): the cable's part of
 //     the known L as it is laid out;
+//   - if `combined`, all of these at once: the extra delay, the longest
+//     converter lag and the longest sensor lag in cascade, L at its lowest;
 //   - each identified parameter of the phase at both ends of its 95 %
 //     interval (model.json's ci95, within the model file's range), the
 //     others at their estimates;
@@ -85,6 +87,7 @@ enum class ScenarioKind {
   kConverterLag,
   kSensorLag,
   kInductance,
+  kCombined,
   kParameterInterval,
   kUndeterminedParameter,
 };
