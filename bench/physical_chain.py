@@ -34,6 +34,8 @@ import math
 import os
 import sys
 
+from run_files import read_json, read_text
+
 DIDT_TOLERANCE = 0.03          # of each ramp
 SC_TARGET_A_PER_MS = 60.0
 ARC_TARGET_A_PER_MS = -20.0
@@ -43,22 +45,6 @@ DETECTION_MAX_S = 100e-6
 OSCILLATION_MAX_A = 1.0        # spec.json loop_health.oscillation_rms_max_A's default
 E_W_LIMIT_FRACTION_MAX = 0.10
 PHASES = ("short_circuit", "arc")
-
-
-def read_text(path):
-    try:
-        with open(path) as f:
-            return f.read().strip()
-    except OSError:
-        return None
-
-
-def read_json(path):
-    try:
-        with open(path) as f:
-            return json.load(f)
-    except (OSError, ValueError):
-        return None
 
 
 def status(folder, name):

@@ -27,29 +27,14 @@ model.json's keys (PHASE is short_circuit or arc):
                 spectrum.low_frequency_misfit, spectrum.high_frequency_misfit,
                 time_in_phase.drift, time_in_phase.growing, delay.significant.
 """
-import json
 import statistics
 import sys
+
+from run_files import read_json, read_text
 
 KINDS = (("neck", "neck"), ("arc-length", "arc length"), ("inverter-lag", "inverter lag"))
 REQUIRED = 4          # of 5: the test's kRequiredDetections
 SPEED_TARGET_S = 0.1
-
-
-def read_text(path):
-    try:
-        with open(path) as f:
-            return f.read().strip()
-    except OSError:
-        return None
-
-
-def read_json(path):
-    try:
-        with open(path) as f:
-            return json.load(f)
-    except (OSError, ValueError):
-        return None
 
 
 def warns(phase, words):
