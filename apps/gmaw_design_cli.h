@@ -2,6 +2,8 @@
 // gmaw-design --model M.json --spec S.json [--machine MC.json] -o D.json [--report R.html]
 //             [--robust | --nominal-only] [--allow-miss]
 // gmaw-design --model M.json --spec S.json --evaluate G.json [--json] [--report R.html]
+// gmaw-design --from-logs LOG... --spec S.json [--model M.json] -o D.json [--report R.html]
+//             [--estimator instrumental-variables|least-squares]
 //
 // Designs the switched PID (one per phase) by root locus, verifies it in
 // discrete time as the firmware runs it and in the switched closed loop,
@@ -12,6 +14,7 @@
 // --allow-miss, which writes the design with meets_spec false.
 
 #include <iostream>
+#include <map>
 
 #include <CLI/CLI.hpp>
 
@@ -31,8 +34,9 @@ inline void AddDesignOptions(CLI::App& app, DesignToolOptions& options) {
       "at the control rate with the computation delay and in the switched closed loop, "
       "and writes design.json; or judges given gains (--evaluate) the same way.");
   DesignCommandOptions& c = options.command;
-  app.add_option("--model", c.model_path, "model.json (gmaw-model/1)")
-      ->required()
+  app.add_option("--model", c.model_path,
+                 "model.json (gmaw-model/1); with --from-logs optional: it verifies the VRFT "
+                 "gains")
       ->check(CLI::ExistingFile);
   app.add_option("--spec", c.spec_path, "spec.json (gmaw-spec/1)")
       ->required()
@@ -47,6 +51,20 @@ inline void AddDesignOptions(CLI::App& app, DesignToolOptions& options) {
                      "gains.json (gmaw-gains/1) to judge instead of designing")
           ->check(CLI::ExistingFile);
   output->excludes(evaluate);
+  app.add_option("--from-logs", c.vrft_log_paths,
+                 "open-loop weld logs (E_W excited, e.g. a PRBS): design both PIDs by VRFT from "
+                 "them, with no model (docs/vrft.md)")
+      ->check(CLI::ExistingFile)
+      ->excludes(evaluate);
+  app.add_option("--estimator", c.vrft.estimator,
+                 "with --from-logs: instrumental-variables (default: consistent with the "
+                 "current's noise) or least-squares (biased by it: a design whose Kp is off "
+                 "by more than 10 % is refused, exit 3)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, VrftEstimator>{
+              {"instrumental-variables", VrftEstimator::kInstrumentalVariables},
+              {"least-squares", VrftEstimator::kLeastSquares}},
+          CLI::ignore_case));
   app.add_flag("--json", c.json, "with --evaluate: the verdict as JSON (gmaw-evaluation/1)")
       ->needs(evaluate);
   app.add_option("--report", c.report_path, "also write an HTML report with the figures");

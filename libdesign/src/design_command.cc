@@ -6,6 +6,7 @@
 
 #include "gmaw/design/control_spec.h"
 #include "gmaw/design/design_report.h"
+#include "gmaw/design/plant_transfer_function.h"
 #include "gmaw/core/errors.h"
 #include "gmaw/core/file_io.h"
 #include "gmaw/core/output_files.h"
@@ -44,11 +45,194 @@ void DesignCommandOptions::Validate() const {
   if (json && !evaluating()) {
     throw InputError("gmaw-design: --json applies to --evaluate only");
   }
+  if (from_logs() && evaluating()) {
+    throw InputError("gmaw-design: --from-logs designs; --evaluate judges given gains: not both");
+  }
+  if (model_path.empty() && !from_logs()) {
+    throw InputError("gmaw-design: --model M.json is required (or --from-logs LOG... for VRFT)");
+  }
 }
+
+namespace {
+
+// "vrft (instrumental-variables)" and the like: the method a phase's
+// gains came from.
+std::string VrftMethod(const VrftOptions& options) {
+  return std::string("vrft (") + VrftEstimatorName(options.estimator) + ")";
+}
+
+// The VRFT section of the report: the gains and what the data say of them,
+// beside the model-based design when there is one.
+void AddVrftSection(HtmlReport& report, const VrftDesign& vrft,
+                    const ControllerDesign* verified, const ControllerDesign* model_based) {
+  report.AddHeading("Data-driven design (VRFT)");
+  report.AddParagraph(
+      "Each phase's PID tuned by Virtual Reference Feedback Tuning from the open-loop logs, "
+      "with no model: the reference model T_d = b0 / (z^(d+1) - z^d + b0), the estimator " +
+      std::string(VrftEstimatorName(vrft.options.estimator)) +
+      " (docs/vrft.md). Predicted: the loop closed with the data's own auxiliary model.");
+  auto number = [](double v, double scale, int digits) {
+    if (!std::isfinite(v)) return std::string("never");
+    char text[64];
+    std::snprintf(text, sizeof text, "%.*g", digits, v * scale);
+    return std::string(text);
+  };
+  std::vector<std::vector<std::string>> rows;
+  for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
+    const VrftPhaseResult& r = vrft.phase(phase);
+    rows.push_back({PhaseName(phase), number(r.gains.Kp, 1, 4), number(r.gains.Ti_s, 1e6, 4),
+                    number(r.gains.Td_s, 1e6, 4), number(r.Kp_relative_error, 100, 2),
+                    number(r.b_i_relative_error, 100, 2), number(r.least_squares_Kp_bias, 100, 3),
+                    std::to_string(r.segments) + " / " + std::to_string(r.transient_rows_per_segment),
+                    number(r.reference_settling_time_s, 1e6, 4),
+                    number(r.predicted_settling_time_s, 1e6, 4),
+                    number(r.predicted_model_reference_error, 1, 3),
+                    number(r.predicted_disturbance_settling_s, 1e6, 4)});
+  }
+  report.AddTable({"phase", "Kp (V/A)", "Ti (us)", "Td (us)", "Kp s.e. (%)", "b_i s.e. (%)",
+                   "least-squares Kp bias (%)", "segments / transient rows dropped",
+                   "T_d settles (us)", "predicted settling (us)", "model-reference error",
+                   "1 V E_W step settles (us)"},
+                  rows);
+  if (verified == nullptr || model_based == nullptr) {
+    report.AddWarning(
+        "No model was given: these gains are judged from the data alone, not in the switched "
+        "closed loop; gmaw-codegen does not take them (give --model).");
+    return;
+  }
+  std::vector<std::vector<std::string>> side;
+  for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
+    for (const ControllerDesign* d : {verified, model_based}) {
+      const PhaseDesign& p = d->phase(phase);
+      const double T = d->spec.sample_time_s();
+      const DisturbanceResponse disturbance = StepDisturbanceResponse(
+          SampledPlantTransferFunction(d->model, phase, T), p.gains,
+          d->spec.computation_delay_samples, d->spec.phase(phase).settling_band);
+      std::string didt = "-";
+      if (d->closed_loop) {
+        const auto& results = d->closed_loop->results;
+        const double error = phase == Phase::kShortCircuit ? results.short_circuit.didt_error
+                                                             : results.arc.didt_error;
+        didt = number(error, 100, 3);
+      }
+      side.push_back({PhaseName(phase), d == verified ? "VRFT" : "model-based",
+                      number(p.gains.Kp, 1, 4), number(p.gains.Ti_s, 1e6, 4),
+                      number(p.gains.Td_s, 1e6, 4),
+                      number(p.discrete_loop.settling_time_from_response_s, 1e6, 4),
+                      number(p.discrete_loop.margins.peak_sensitivity, 1, 3), didt,
+                      number(disturbance.settling_time_s, 1e6, 4),
+                      p.meets_spec ? "yes" : "no"});
+    }
+  }
+  report.AddTable({"phase", "design", "Kp (V/A)", "Ti (us)", "Td (us)",
+                   "discrete settling (us)", "Ms", "switched-loop dI/dt error (%)",
+                   "1 V E_W step settles (us)", "meets spec"},
+                  side);
+}
+
+DesignCommandResult RunVrftDesignCommand(const DesignCommandOptions& options,
+                                         std::ostream& out) {
+  std::vector<std::string> inputs = {options.spec_path};
+  for (const std::string& log : options.vrft_log_paths) inputs.push_back(log);
+  if (!options.model_path.empty()) inputs.push_back(options.model_path);
+  if (!options.machine_path.empty()) inputs.push_back(options.machine_path);
+  OutputFiles outputs(inputs);
+  outputs.Declare(options.output_path);
+  if (!options.report_path.empty()) outputs.Declare(options.report_path);
+  DesignCommandResult result;
+  DesignSources& sources = result.sources;
+  const ControlSpec spec = ReadControlSpec(options.spec_path);
+  sources.spec_path = options.spec_path;
+  sources.spec_sha256 = Sha256OfFile(options.spec_path);
+  std::optional<CircuitModel> model;
+  if (!options.model_path.empty()) {
+    CheckAgainstOutputManifest(options.model_path);
+    model = ReadCircuitModel(options.model_path);
+    sources.model_path =
+        options.recorded_model_path.empty() ? options.model_path : options.recorded_model_path;
+    sources.model_sha256 = Sha256OfFile(options.model_path);
+  }
+  if (!options.machine_path.empty()) {
+    sources.machine = ReadMachineDescription(options.machine_path);
+    sources.machine_path = options.machine_path;
+    sources.machine_sha256 = Sha256OfFile(options.machine_path);
+    const std::string contradiction = MachineContradiction(
+        *sources.machine, spec.control_rate_Hz, spec.e_w_min_V, spec.e_w_max_V);
+    if (!contradiction.empty())
+      throw InputError(options.spec_path + " and " + options.machine_path + ": " + contradiction);
+    if (model)
+      CheckDesignInputsAgainstMachine(*sources.machine, options.machine_path, *model,
+                                      options.model_path, spec, options.spec_path);
+  }
+  std::vector<WeldLog> logs;
+  LogReadOptions read;
+  read.require_source_voltage = true;
+  for (const std::string& path : options.vrft_log_paths) logs.push_back(ReadWeldLog(path, read));
+  result.vrft = DesignVrft(VrftSegmentsFromLogs(logs, spec), spec, options.vrft);
+  const VrftDesign& vrft = *result.vrft;
+
+  std::string json, report;
+  if (model) {
+    ControllerDesignOptions design_options = options.design;
+    design_options.uncertainty = ReadModelUncertainty(options.model_path);
+    result.design = EvaluateController(*model, spec, vrft.gains(), design_options);
+    ControllerDesign& design = result.design;
+    design.short_circuit.method = VrftMethod(options.vrft);
+    design.arc.method = VrftMethod(options.vrft);
+    design.meets_spec = design.meets_spec && vrft.meets_spec;
+    design.message = vrft.message + "\n" + design.message;
+    const ControllerDesign model_based = DesignController(*model, spec, design_options);
+    nlohmann::ordered_json document = DesignToJson(design, sources);
+    document["method"] = "vrft";
+    document["vrft"] = VrftDesignToJson(vrft);
+    for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
+      auto& beside = document["vrft"]["model_based"][PhaseKey(phase)];
+      beside["gains"] = PidGainsToJson(model_based.phase(phase).gains);
+      beside["meets_spec"] = model_based.phase(phase).meets_spec;
+    }
+    json = DumpJson(document);
+    if (!options.report_path.empty()) {
+      HtmlReport html = DesignReport(design, sources);
+      AddVrftSection(html, vrft, &design, &model_based);
+      report = html.Render();
+    }
+  } else {
+    result.design.spec = spec;
+    result.design.meets_spec = vrft.meets_spec;
+    result.design.message = vrft.message;
+    nlohmann::ordered_json document;
+    document["schema"] = "gmaw-vrft/1";
+    document["generator"] = std::string("gmaw-design ") + GMAW_VERSION;
+    document["spec"]["path"] = sources.spec_path;
+    document["spec"]["sha256"] = sources.spec_sha256;
+    document["spec"]["values"] = ControlSpecToJson(spec);
+    document["method"] = "vrft";
+    for (Phase phase : {Phase::kShortCircuit, Phase::kArc})
+      document[PhaseKey(phase)]["gains"] = PidGainsToJson(vrft.phase(phase).gains);
+    document["vrft"] = VrftDesignToJson(vrft);
+    document["meets_spec"] = vrft.meets_spec;
+    document["message"] = vrft.message;
+    json = DumpJson(document);
+    if (!options.report_path.empty()) {
+      HtmlReport html("gmaw-design: VRFT from " + std::to_string(logs.size()) + " log(s)");
+      AddVrftSection(html, vrft, nullptr, nullptr);
+      report = html.Render();
+    }
+  }
+  outputs.Stage(options.output_path, json);
+  if (!options.report_path.empty()) outputs.Stage(options.report_path, report);
+  result.outputs_written = result.design.meets_spec || options.allow_miss;
+  if (result.outputs_written) outputs.Commit();
+  out << result.design.message << "\n";
+  return result;
+}
+
+}  // namespace
 
 DesignCommandResult RunDesignCommand(const DesignCommandOptions& options,
                                      std::ostream& out) {
   options.Validate();
+  if (options.from_logs()) return RunVrftDesignCommand(options, out);
   // The outputs are checked before any work: none may be an input.
   std::vector<std::string> inputs = {options.model_path, options.spec_path};
   if (options.evaluating()) inputs.push_back(options.evaluate_path);

@@ -223,7 +223,7 @@ void WriteDesignFile(const std::string& path, const ControllerDesign& design,
 void RejectUnknownDesignKeys(const JsonNode& root) {
   RejectUnknownKeys(root, {"schema", "generator", "description", "model", "spec", "machine",
                            "short_circuit", "arc", "controller", "closed_loop", "robustness",
-                           "robust", "meets_spec", "message"});
+                           "robust", "method", "vrft", "meets_spec", "message"});
   if (const auto model = root.Find("model")) {
     RejectUnknownKeys(*model, {"path", "sha256", "known", "short_circuit", "arc"});
   }

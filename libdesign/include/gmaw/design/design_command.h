@@ -4,6 +4,17 @@
 //
 //   gmaw-design --model M.json --spec S.json -o D.json [--report R.html]
 //   gmaw-design --model M.json --spec S.json --evaluate G.json [--json]
+//   gmaw-design --from-logs LOG... --spec S.json [--model M.json] -o D.json
+//
+// --from-logs designs both PIDs by VRFT from open-loop weld logs
+// (vrft_design.h), with no model. With --model the VRFT gains are judged
+// as given gains are (EvaluateController: the discrete loop, the switched
+// closed loop, the scenarios, the Monte Carlo), the model-based design is
+// made beside them for comparison, and D.json is a gmaw-design/1 file with
+// "method": "vrft" and a "vrft" section, which gmaw-codegen reads like any
+// design. Without a model, D.json is a gmaw-vrft/1 file: the gains and
+// what the data alone say of them (codegen refuses it: nothing verified
+// them on a model of the machine).
 //
 // Designing writes D.json (design_file.h) and the report if asked, when
 // the design meets its spec; a design that misses it writes nothing (the
@@ -20,6 +31,7 @@
 
 #include "gmaw/design/controller_design.h"
 #include "gmaw/design/design_file.h"
+#include "gmaw/design/vrft_design.h"
 
 namespace gmaw {
 
@@ -38,15 +50,21 @@ struct DesignCommandOptions {
   bool json = false;          // --json: the evaluation as JSON
   bool allow_miss = false;    // --allow-miss: write a design that misses its spec
   ControllerDesignOptions design;
+  // --from-logs: VRFT from these logs (the model, if given, verifies).
+  std::vector<std::string> vrft_log_paths;
+  VrftOptions vrft;
 
   bool evaluating() const { return !evaluate_path.empty(); }
+  bool from_logs() const { return !vrft_log_paths.empty(); }
   // Throws InputError unless either -o or --evaluate is given (not both),
-  // and --json only with --evaluate.
+  // --json only with --evaluate, a model unless --from-logs, and
+  // --from-logs not with --evaluate.
   void Validate() const;
 };
 
 struct DesignCommandResult {
   ControllerDesign design;
+  std::optional<VrftDesign> vrft;  // --from-logs
   DesignSources sources;
   bool outputs_written = false;  // false: a miss without allow_miss
 };

@@ -1,0 +1,197 @@
+#pragma once
+// Virtual Reference Feedback Tuning (VRFT) of one phase's PID from
+// open-loop weld-log data, with no plant model (Campi, Lecchini and
+// Savaresi 2002; docs/vrft.md gives the derivation and where this departs
+// from the textbook method).
+//
+// The loop, as the firmware runs it (loop_analysis.h):
+//
+//   E_W = q^d C(q) (i_ref - i),    q = z^-1, d = computation_delay_samples
+//   C(q) = Kp + b_i / (1 - q) + b_d (1 - q) / (1 - a_d q)      (discrete_pid.h)
+//        = theta^T beta(q),  theta = (Kp, b_i, b_d),
+//          beta = (1, 1/(1 - q), (1 - q)/(1 - a_d q))
+//
+// linear in theta for a fixed derivative pole a_d (a_d = 0: a PI, theta =
+// (Kp, b_i)); a_d is found by a one-dimensional search over a grid.
+//
+// Reference model: the closed loop of an integrator with the loop's delays,
+//
+//   T_d(q) = b0 q^(d+1) / D(q),   D(q) = 1 - q + b0 q^(d+1),   T_d(1) = 1,
+//
+// so 1 - T_d = (1 - q) / D. It carries the computation delay d and the
+// plant's relative degree (one sample: the zero-order hold), as it must
+// for the ideal controller C* = T_d / (q^d P (1 - T_d)) to be causal, and
+// for a first-order plant (the arc) C* is exactly a PI. b0 is the least
+// value whose step settles within the phase's band by
+// reference_settling_fraction x the spec's settling time (a spec may give
+// b0 itself).
+//
+// Criterion, on the logged levels:
+//
+//   J_VR(theta) = sum over segments, rows  ( t_k - theta^T phi_k )^2
+//   t      = L E_W                    = A_u b0 q^(d+1) (1 - q) / D^2  E_W
+//   phi    = L q^d beta (1/T_d - 1) i = A_u q^d (1 - q)^2 beta / D^2  i
+//   L      = A_u T_d (1 - T_d)
+//
+// where A_u(q) whitens E_W (an AR fit over the phase's segments): with
+// |L|^2 = |T_d|^2 |1 - T_d|^2 / Phi_u the VRFT optimum approximates the
+// model-reference optimum argmin || T(theta) - T_d ||_2 (the standard
+// result), and the criterion needs no inverse of T_d (the filters are
+// causal). Every filter holds a factor (1 - q) (b_i's as well:
+// (1 - T_d)^2 / (1 - q) = (1 - q) / D^2), so the affine parts, the arc's
+// E_ac and the short circuit's operating point, vanish exactly.
+//
+// Segments: every filter starts at rest on the segment's first sample
+// (the signals taken relative to it, so a constant past gives no
+// transient), and the first n_tr rows of each segment are dropped, n_tr
+// the filters' numerator length plus the samples their slowest pole needs
+// to decay to transient_tolerance.
+//
+// Noise: the current's noise enters phi, not t (open loop: E_W is set by
+// the source), so least squares shrinks theta (errors in variables). The
+// default estimator is instrumental variables with instruments built from
+// the input alone: zeta = phi computed on x = G_aux E_W, the forced
+// response of an auxiliary ARX model of the phase (orders 1 to 3, found
+// by refined instrumental variables in levels with a constant per
+// segment, the order of least simulation error), so that E[zeta noise] = 0 and the estimate
+//
+//   theta_IV = ( Z^T Phi )^-1 Z^T t
+//
+// is consistent for any current noise independent of E_W; its covariance
+// is the sandwich with the scores summed per segment (noise correlated
+// within a segment, independent between them). Least squares is computed
+// beside it and its bias reported.
+//
+// Verification from the data alone: the auxiliary model closes the loop,
+// T(theta) = q^d C G_aux / (1 + q^d C G_aux): the predicted
+// model-reference error || T - T_d ||_2 / || T_d ||_2 over impulse
+// responses, the predicted settling time, and the current's response to a
+// 1 V step of E_W (disturbance rejection).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "gmaw/design/control_spec.h"
+#include "gmaw/design/pid_gains.h"
+#include "gmaw/design/transfer_function.h"
+#include "gmaw/model/circuit_model.h"
+
+namespace gmaw {
+
+// One phase segment's samples at the control rate: E_W held over
+// [t_k, t_k+1) and the current sampled at t_k.
+struct VrftSegment {
+  std::vector<double> e_w_V;
+  std::vector<double> i_A;
+};
+
+enum class VrftEstimator { kInstrumentalVariables, kLeastSquares };
+// "instrumental-variables" / "least-squares".
+const char* VrftEstimatorName(VrftEstimator estimator);
+
+struct VrftOptions {
+  VrftEstimator estimator = VrftEstimator::kInstrumentalVariables;
+  // T_d settles within this fraction of the spec's settling time: the
+  // room the achieved loop, which only approximates T_d, may take.
+  double reference_settling_fraction = 0.8;
+  // b0 of T_d given instead (NaN: from the settling time).
+  double reference_b0 = std::numeric_limits<double>::quiet_NaN();
+  // Derivative poles tried (0: the PI); the one whose predicted loop is
+  // nearest T_d is taken.
+  std::vector<double> derivative_poles = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5,
+                                          0.6, 0.7, 0.8, 0.9};
+  // The filters' transient that may remain in the rows used, relative to
+  // its start.
+  double transient_tolerance = 1e-4;
+  int input_whitening_order = 4;  // A_u's order (0: no whitening)
+  int max_auxiliary_order = 3;    // G_aux's order: 1 to this
+  int auxiliary_iterations = 3;   // refined IV passes
+  // A gain whose relative standard error exceeds this is "not well
+  // determined by these logs".
+  double determined_relative_error = 0.2;
+  // The least-squares estimate whose Kp differs from the IV estimate's by
+  // more than this is biased: refused when it is the estimator asked for.
+  double least_squares_bias_max = 0.1;
+
+  // Throws std::invalid_argument naming the values unless they make sense.
+  void Validate() const;
+};
+
+// The auxiliary model G_aux(q) = B(q) / A(q) of E_W -> i (A i = B E_W + c).
+struct VrftAuxiliaryModel {
+  int order = 0;
+  std::vector<double> a;  // A = 1 + a_1 q + ... (a[0] = 1)
+  std::vector<double> b;  // B = b_1 q + ... (b[0] = 0)
+  double simulation_rms_A = 0;  // simulation error over the rows it was judged on
+  TransferFunction InZ(double sample_time_s) const;
+};
+
+struct VrftPhaseResult {
+  Phase phase = Phase::kShortCircuit;
+  double sample_time_s = 0;
+  int computation_delay_samples = 1;
+  double reference_b0 = 0;
+  TransferFunction reference_model;        // T_d in z
+  double reference_settling_time_s = 0;    // of T_d's step
+  int segments = 0;
+  int rows = 0;                            // rows used, all segments
+  int transient_rows_per_segment = 0;      // n_tr
+  VrftEstimator estimator = VrftEstimator::kInstrumentalVariables;
+  double a_d = 0;
+  Eigen::VectorXd theta;         // (Kp, b_i[, b_d]) of the estimator used
+  Eigen::MatrixXd covariance;    // of theta
+  Eigen::VectorXd theta_least_squares;
+  Eigen::VectorXd theta_instrumental;
+  // theta_LS / theta_IV - 1 for Kp: the errors-in-variables bias.
+  double least_squares_Kp_bias = 0;
+  PidGains gains;
+  bool gains_valid = false;      // Kp, b_i > 0, b_d >= 0, within kPidGainsRanges
+  double Kp_relative_error = 0;  // standard error / value
+  double b_i_relative_error = 0;
+  bool b_i_determined = true;
+  double vrft_cost = 0;          // J_VR / rows
+  VrftAuxiliaryModel auxiliary;
+  // From the data alone (G_aux closes the loop):
+  bool predicted_stable = false;
+  double predicted_model_reference_error = 0;  // || T - T_d || / || T_d ||
+  double predicted_settling_time_s = 0;
+  double predicted_disturbance_settling_s = 0;  // 1 V step of E_W
+  double predicted_disturbance_peak_A = 0;
+  std::string message;
+};
+
+// Throws InputError-free std::invalid_argument on options or data that do
+// not allow a design (no rows left, a singular system): the message says
+// which.
+VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& segments,
+                                const ControlSpec& spec, const VrftOptions& options = {});
+
+// The reference model's b0 for a settling time target (see above) and
+// its step's settling time; T_d itself.
+double VrftReferenceB0(double settling_time_s, double band, double sample_time_s,
+                       int computation_delay_samples);
+TransferFunction VrftReferenceModel(double b0, double sample_time_s,
+                                    int computation_delay_samples);
+
+// The PID gains of theta at a_d and the sample time (Ti = Kp T / b_i;
+// N = b_d / (Kp a_d), Td = a_d N T / (1 - a_d); a PI when b_d = 0). Empty
+// when theta gives no valid gains (Kp or b_i <= 0, b_d < 0, out of range).
+std::optional<PidGains> VrftGains(const Eigen::VectorXd& theta, double a_d,
+                                  double sample_time_s);
+
+// The current's response to a 1 V step of E_W in the loop closed by
+// `gains` around `plant` (discrete, at the control rate): its peak and the
+// time after which it stays within `band` of its peak.
+struct DisturbanceResponse {
+  double peak_A = 0;
+  double settling_time_s = 0;  // +infinity: unstable or not settled
+};
+DisturbanceResponse StepDisturbanceResponse(const TransferFunction& plant_z,
+                                            const PidGains& gains,
+                                            int computation_delay_samples,
+                                            double band = 0.05);
+
+}  // namespace gmaw

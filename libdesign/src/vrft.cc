@@ -1,0 +1,721 @@
+#include "gmaw/design/vrft.h"
+
+#include <algorithm>
+#include <numeric>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "gmaw/design/pid_transfer_function.h"
+#include "gmaw/design/time_response.h"
+
+namespace gmaw {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// A polynomial in q = z^-1, lowest power first.
+using QPolynomial = std::vector<double>;
+using Signal = std::vector<double>;
+
+QPolynomial Multiply(const QPolynomial& a, const QPolynomial& b) {
+  QPolynomial c(a.size() + b.size() - 1, 0.0);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = 0; j < b.size(); ++j) c[i + j] += a[i] * b[j];
+  return c;
+}
+
+// (1 - q)^n
+QPolynomial Difference(int n) {
+  QPolynomial p = {1.0};
+  for (int k = 0; k < n; ++k) p = Multiply(p, {1.0, -1.0});
+  return p;
+}
+
+// q^n
+QPolynomial Delay(int n) {
+  QPolynomial p(static_cast<std::size_t>(n) + 1, 0.0);
+  p.back() = 1.0;
+  return p;
+}
+
+// y = (numerator / denominator) x from rest, denominator[0] = 1.
+Signal Filter(const QPolynomial& numerator, const QPolynomial& denominator, const Signal& x) {
+  Signal y(x.size(), 0.0);
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    double v = 0;
+    for (std::size_t i = 0; i < numerator.size() && i <= k; ++i) v += numerator[i] * x[k - i];
+    for (std::size_t i = 1; i < denominator.size() && i <= k; ++i) v -= denominator[i] * y[k - i];
+    y[k] = v;
+  }
+  return y;
+}
+
+// D(q) = 1 - q + b0 q^(d+1).
+QPolynomial ReferenceDenominator(double b0, int d) {
+  QPolynomial D(static_cast<std::size_t>(d) + 2, 0.0);
+  D[0] = 1.0;
+  D[1] -= 1.0;
+  D[static_cast<std::size_t>(d) + 1] += b0;
+  return D;
+}
+
+// The largest root modulus of z^n p(1/z) (the filter's poles).
+double PoleRadius(const QPolynomial& p) {
+  if (p.size() < 2) return 0.0;
+  Polynomial in_z(p);  // highest power of z first = lowest power of q first
+  double radius = 0;
+  for (const auto& root : in_z.Roots()) radius = std::max(radius, std::abs(root));
+  return radius;
+}
+
+// The step response of T_d, and the first sample from which it stays
+// within `band` of 1 up to `horizon` samples (horizon + 1: not settled).
+int ReferenceSettlingSamples(double b0, int d, double band, int horizon) {
+  const QPolynomial D = ReferenceDenominator(b0, d);
+  if (PoleRadius(D) >= 1.0) return horizon + 1;
+  Signal unit(static_cast<std::size_t>(horizon), 1.0);
+  const Signal y = Filter(Multiply({b0}, Delay(d + 1)), D, unit);
+  int settled = 0;
+  for (int k = 0; k < horizon; ++k)
+    if (std::abs(y[static_cast<std::size_t>(k)] - 1.0) > band) settled = k + 1;
+  return settled;
+}
+
+// The samples a filter whose slowest (double) pole has radius rho needs
+// for its free response to fall to `tolerance`.
+int DecaySamples(double rho, double tolerance) {
+  if (rho <= 0.0) return 0;
+  if (rho >= 1.0) return std::numeric_limits<int>::max() / 4;
+  int n = 0;
+  while ((n + 1) * std::pow(rho, n) > tolerance && n < 1000000) ++n;
+  return n;
+}
+
+// Least squares with columns scaled to unit norm (the regressors differ
+// by orders of magnitude).
+Eigen::VectorXd SolveScaled(const Eigen::MatrixXd& instruments, const Eigen::MatrixXd& regressors,
+                            const Eigen::VectorXd& target) {
+  const Eigen::Index p = regressors.cols();
+  Eigen::VectorXd scale(p);
+  for (Eigen::Index j = 0; j < p; ++j) {
+    const double norm = regressors.col(j).norm();
+    scale(j) = norm > 0 ? 1.0 / norm : 1.0;
+  }
+  Eigen::VectorXd instrument_scale(p);
+  for (Eigen::Index j = 0; j < p; ++j) {
+    const double norm = instruments.col(j).norm();
+    instrument_scale(j) = norm > 0 ? 1.0 / norm : 1.0;
+  }
+  const Eigen::MatrixXd A =
+      instrument_scale.asDiagonal() * (instruments.transpose() * regressors) * scale.asDiagonal();
+  const Eigen::VectorXd b = instrument_scale.asDiagonal() * (instruments.transpose() * target);
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
+  if (lu.rank() < p) throw std::invalid_argument("singular system");
+  return scale.asDiagonal() * lu.solve(b);
+}
+
+struct PhaseData {
+  std::vector<Signal> u;   // E_W relative to the segment's first sample
+  std::vector<Signal> y;   // the current relative to its first sample
+};
+
+// The auxiliary model's poles may lie this far out (see FitAuxiliaryModel).
+constexpr double kAuxiliaryPoleRadiusMax = 1.02;
+// Between passes, the model's poles are kept within this radius.
+constexpr double kAuxiliaryStabilisedRadius = 0.9999;
+
+// The AR whitening polynomial A_u of E_W, each segment taken relative to
+// its mean.
+QPolynomial WhiteningFilter(const PhaseData& data, int order) {
+  if (order <= 0) return {1.0};
+  std::vector<Eigen::RowVectorXd> rows;
+  std::vector<double> targets;
+  for (const Signal& u : data.u) {
+    if (u.size() <= static_cast<std::size_t>(order) + 2) continue;
+    const double mean = std::accumulate(u.begin(), u.end(), 0.0) / static_cast<double>(u.size());
+    for (std::size_t k = static_cast<std::size_t>(order); k < u.size(); ++k) {
+      Eigen::RowVectorXd row(order);
+      for (int i = 0; i < order; ++i) row(i) = -(u[k - 1 - static_cast<std::size_t>(i)] - mean);
+      rows.push_back(row);
+      targets.push_back(u[k] - mean);
+    }
+  }
+  if (rows.size() < static_cast<std::size_t>(4 * order))
+    throw std::invalid_argument("too few samples to whiten E_W");
+  Eigen::MatrixXd X(static_cast<Eigen::Index>(rows.size()), order);
+  Eigen::VectorXd t(static_cast<Eigen::Index>(rows.size()));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    X.row(static_cast<Eigen::Index>(r)) = rows[r];
+    t(static_cast<Eigen::Index>(r)) = targets[r];
+  }
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
+  if (qr.rank() < order || !(t.norm() > 0))
+    throw std::invalid_argument(
+        "E_W does not vary enough in this phase's segments: VRFT needs an excited log "
+        "(gmaw-sim --excitation prbs, or the firmware's excitation build)");
+  const Eigen::VectorXd a = qr.solve(t);
+  QPolynomial A(static_cast<std::size_t>(order) + 1);
+  A[0] = 1.0;
+  for (int i = 0; i < order; ++i) A[static_cast<std::size_t>(i) + 1] = a(i);
+  return A;
+}
+
+// A with every root outside radius r_max brought inside (reflected to
+// 1 / conj(root), at most r_max): the same magnitude response, a model
+// whose forced response stays bounded over a segment.
+QPolynomial Stabilised(const QPolynomial& A, double r_max) {
+  Polynomial in_z(A);
+  std::vector<std::complex<double>> roots = in_z.Roots();
+  bool changed = false;
+  for (auto& root : roots) {
+    if (std::abs(root) > r_max) {
+      root = 1.0 / std::conj(root);
+      if (std::abs(root) > r_max) root *= r_max / std::abs(root);
+      changed = true;
+    }
+  }
+  if (!changed) return A;
+  const Polynomial rebuilt = Polynomial::FromRoots(roots, 1.0);
+  QPolynomial out = rebuilt.coefficients();
+  out.resize(A.size(), 0.0);
+  return out;
+}
+
+// Homogeneous solutions of A(q) w = 0 over `length` samples, one per
+// initial unit state.
+std::vector<Signal> FreeResponses(const QPolynomial& A, std::size_t length) {
+  const std::size_t n = A.size() - 1;
+  std::vector<Signal> basis;
+  for (std::size_t m = 0; m < n; ++m) {
+    Signal w(length, 0.0);
+    for (std::size_t k = 0; k < length; ++k) {
+      if (k < n) {
+        w[k] = k == m ? 1.0 : 0.0;
+        continue;
+      }
+      double v = 0;
+      for (std::size_t i = 1; i <= n; ++i) v -= A[i] * w[k - i];
+      w[k] = v;
+    }
+    basis.push_back(std::move(w));
+  }
+  return basis;
+}
+
+// The forced response x = (B / A) u from rest.
+Signal Forced(const VrftAuxiliaryModel& model, const Signal& u) {
+  return Filter(model.b, model.a, u);
+}
+
+// Refined instrumental variables for the ARX model A(q) i = B(q) E_W + c
+// of order n (delay one sample), in levels with a constant per segment
+// (the arc's E_ac, the short circuit's operating point) eliminated by
+// taking every column relative to its segment's mean: basic IV (delayed
+// inputs) first, then instruments from the model's own forced response.
+// In levels the current's variation from the excitation stands as high
+// as its noise; differenced, 17 dB under it.
+std::optional<VrftAuxiliaryModel> FitAuxiliaryModel(const PhaseData& data, int n, int iterations) {
+  VrftAuxiliaryModel model;
+  model.order = n;
+  const std::size_t N = static_cast<std::size_t>(n);
+  const std::size_t P = 2 * N;
+  for (int pass = 0; pass <= iterations; ++pass) {
+    const std::size_t first = pass == 0 ? 2 * N : N;
+    std::vector<double> entries_phi, entries_z, entries_t;
+    std::size_t rows = 0;
+    for (std::size_t s = 0; s < data.y.size(); ++s) {
+      const Signal& y = data.y[s];
+      const Signal& u = data.u[s];
+      if (y.size() <= first + 2) continue;
+      const Signal x = pass > 0 ? Filter(model.b, model.a, u) : Signal();
+      const std::size_t row0 = rows;
+      for (std::size_t k = first; k < y.size(); ++k) {
+        for (std::size_t i = 1; i <= N; ++i) entries_phi.push_back(-y[k - i]);
+        for (std::size_t i = 1; i <= N; ++i) entries_phi.push_back(u[k - i]);
+        if (pass == 0) {
+          for (std::size_t i = 1; i <= 2 * N; ++i) entries_z.push_back(u[k - i]);
+        } else {
+          for (std::size_t i = 1; i <= N; ++i) entries_z.push_back(-x[k - i]);
+          for (std::size_t i = 1; i <= N; ++i) entries_z.push_back(u[k - i]);
+        }
+        entries_t.push_back(y[k]);
+        ++rows;
+      }
+      // The segment's constant out: every column relative to its mean.
+      const double count = static_cast<double>(rows - row0);
+      for (std::size_t c = 0; c < P; ++c) {
+        double mean_phi = 0, mean_z = 0;
+        for (std::size_t r = row0; r < rows; ++r) {
+          mean_phi += entries_phi[r * P + c];
+          mean_z += entries_z[r * P + c];
+        }
+        mean_phi /= count;
+        mean_z /= count;
+        for (std::size_t r = row0; r < rows; ++r) {
+          entries_phi[r * P + c] -= mean_phi;
+          entries_z[r * P + c] -= mean_z;
+        }
+      }
+      double mean_t = 0;
+      for (std::size_t r = row0; r < rows; ++r) mean_t += entries_t[r];
+      mean_t /= count;
+      for (std::size_t r = row0; r < rows; ++r) entries_t[r] -= mean_t;
+    }
+    if (rows < 8 * P) return std::nullopt;
+    const Eigen::Index R = static_cast<Eigen::Index>(rows);
+    const Eigen::Index PP = static_cast<Eigen::Index>(P);
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const Eigen::MatrixXd Phi = Eigen::Map<const RowMajor>(entries_phi.data(), R, PP);
+    const Eigen::MatrixXd Z = Eigen::Map<const RowMajor>(entries_z.data(), R, PP);
+    const Eigen::VectorXd t = Eigen::Map<const Eigen::VectorXd>(entries_t.data(), R);
+    Eigen::VectorXd theta;
+    try {
+      // Square instruments in every pass: the first pass's 2n delayed
+      // inputs are as many as the parameters.
+      theta = SolveScaled(Z, Phi, t);
+    } catch (const std::invalid_argument&) {
+      return std::nullopt;
+    }
+    model.a.assign(N + 1, 0.0);
+    model.b.assign(N + 1, 0.0);
+    model.a[0] = 1.0;
+    for (std::size_t i = 0; i < N; ++i) {
+      model.a[i + 1] = theta(static_cast<Eigen::Index>(i));
+      model.b[i + 1] = theta(static_cast<Eigen::Index>(N + i));
+    }
+    // A pole the noise has pushed a little past the unit circle (the
+    // plant's own lie near it: the arc's at 0.994 at 100 kHz) still makes
+    // instruments over a segment of some hundred samples; a model far
+    // outside does not.
+    if (pass < iterations) {
+      model.a = Stabilised(model.a, kAuxiliaryStabilisedRadius);
+    } else if (!(PoleRadius(model.a) < kAuxiliaryPoleRadiusMax)) {
+      return std::nullopt;
+    }
+  }
+  // Judged by its simulation error with each segment's initial state and
+  // operating point fitted (the free responses of A and a constant
+  // projected out).
+  double squared = 0;
+  std::size_t counted = 0;
+  for (std::size_t s = 0; s < data.y.size(); ++s) {
+    const Signal& y = data.y[s];
+    if (y.size() <= 2 * N + 2) continue;
+    const Signal x = Filter(model.b, model.a, data.u[s]);
+    Eigen::VectorXd r(static_cast<Eigen::Index>(y.size()));
+    for (std::size_t k = 0; k < y.size(); ++k) r(static_cast<Eigen::Index>(k)) = y[k] - x[k];
+    const std::vector<Signal> basis = FreeResponses(model.a, y.size());
+    Eigen::MatrixXd B(static_cast<Eigen::Index>(y.size()), static_cast<Eigen::Index>(N) + 1);
+    for (std::size_t k = 0; k < y.size(); ++k) {
+      for (std::size_t m = 0; m < N; ++m)
+        B(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(m)) = basis[m][k];
+      B(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(N)) = 1.0;
+    }
+    const Eigen::VectorXd c = B.colPivHouseholderQr().solve(r);
+    squared += (r - B * c).squaredNorm();
+    counted += y.size();
+  }
+  model.simulation_rms_A = counted > 0 ? std::sqrt(squared / static_cast<double>(counted)) : kInfinity;
+  return model;
+}
+
+VrftAuxiliaryModel AuxiliaryModel(const PhaseData& data, const VrftOptions& options) {
+  std::optional<VrftAuxiliaryModel> best;
+  for (int n = 1; n <= options.max_auxiliary_order; ++n) {
+    auto model = FitAuxiliaryModel(data, n, options.auxiliary_iterations);
+    if (!model) continue;
+    // A higher order must lower the simulation error by 1 %.
+    if (!best || model->simulation_rms_A < 0.99 * best->simulation_rms_A) best = std::move(model);
+  }
+  if (!best)
+    throw std::invalid_argument(
+        "no stable auxiliary model of E_W -> current fits this phase's segments (for the "
+        "instruments): the segments are too short or E_W is not excited");
+  return *best;
+}
+
+struct Regression {
+  Eigen::MatrixXd Phi;
+  Eigen::MatrixXd Z;
+  Eigen::VectorXd t;
+  std::vector<Eigen::Index> segment_end;  // exclusive row index per used segment
+  int transient_rows = 0;
+  int segments = 0;
+};
+
+Regression BuildRegression(const PhaseData& data, const std::vector<Signal>& dx,
+                           const QPolynomial& A_u, const QPolynomial& D, double b0, int d,
+                           double a_d, double tolerance) {
+  const bool pi = a_d == 0.0;
+  const Eigen::Index p = pi ? 2 : 3;
+  const QPolynomial D2 = Multiply(D, D);
+  const QPolynomial common_num = Multiply(A_u, Delay(d));  // A_u q^d
+  const QPolynomial numerator_P = Multiply(common_num, Difference(2));
+  const QPolynomial numerator_I = Multiply(common_num, Difference(1));
+  const QPolynomial numerator_D = Multiply(common_num, Difference(3));
+  const QPolynomial denominator_D = Multiply(D2, {1.0, -a_d});
+  const QPolynomial numerator_t = Multiply(Multiply(A_u, Multiply({b0}, Delay(d + 1))), Difference(1));
+  const double rho = std::max(PoleRadius(D), a_d);
+  const std::size_t longest = std::max(numerator_D.size(), numerator_t.size());
+  const int transient = static_cast<int>(longest) + DecaySamples(rho, tolerance);
+
+  std::vector<double> phi, z, t;
+  Regression reg;
+  reg.transient_rows = transient;
+  Eigen::Index rows = 0;
+  for (std::size_t s = 0; s < data.y.size(); ++s) {
+    const Signal& dy = data.y[s];
+    if (dy.size() <= static_cast<std::size_t>(transient) + 2) continue;
+    const Signal fP = Filter(numerator_P, D2, dy);
+    const Signal fI = Filter(numerator_I, D2, dy);
+    const Signal zP = Filter(numerator_P, D2, dx[s]);
+    const Signal zI = Filter(numerator_I, D2, dx[s]);
+    Signal fD, zD;
+    if (!pi) {
+      fD = Filter(numerator_D, denominator_D, dy);
+      zD = Filter(numerator_D, denominator_D, dx[s]);
+    }
+    const Signal ft = Filter(numerator_t, D2, data.u[s]);
+    for (std::size_t k = static_cast<std::size_t>(transient); k < dy.size(); ++k) {
+      phi.push_back(fP[k]);
+      phi.push_back(fI[k]);
+      z.push_back(zP[k]);
+      z.push_back(zI[k]);
+      if (!pi) {
+        phi.push_back(fD[k]);
+        z.push_back(zD[k]);
+      }
+      t.push_back(ft[k]);
+      ++rows;
+    }
+    reg.segment_end.push_back(rows);
+    ++reg.segments;
+  }
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  reg.Phi = Eigen::Map<const RowMajor>(phi.data(), rows, p);
+  reg.Z = Eigen::Map<const RowMajor>(z.data(), rows, p);
+  reg.t = Eigen::Map<const Eigen::VectorXd>(t.data(), rows);
+  return reg;
+}
+
+// The sandwich covariance with the scores summed per segment.
+Eigen::MatrixXd Covariance(const Regression& reg, const Eigen::MatrixXd& instruments,
+                           const Eigen::VectorXd& residual) {
+  const Eigen::Index p = reg.Phi.cols();
+  const Eigen::MatrixXd M = (instruments.transpose() * reg.Phi).inverse();
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(p, p);
+  Eigen::Index begin = 0;
+  for (Eigen::Index end : reg.segment_end) {
+    const Eigen::VectorXd score = instruments.middleRows(begin, end - begin).transpose() *
+                                  residual.segment(begin, end - begin);
+    S += score * score.transpose();
+    begin = end;
+  }
+  return M * S * M.transpose();
+}
+
+// Step response of a discrete closed loop over `samples`.
+Signal DiscreteStep(const TransferFunction& tf, int samples) {
+  return StepResponse(tf, samples * tf.sample_time_s).output;
+}
+
+struct Prediction {
+  bool stable = false;
+  double model_reference_error = kInfinity;
+  double settling_time_s = kInfinity;
+};
+
+Prediction Predict(const TransferFunction& closed_loop, const TransferFunction& reference,
+                   double band, int horizon) {
+  Prediction p;
+  for (const auto& pole : closed_loop.Poles())
+    if (!(std::abs(pole) < 1.0)) return p;
+  p.stable = true;
+  const Signal s = DiscreteStep(closed_loop, horizon);
+  const Signal s_d = DiscreteStep(reference, horizon);
+  double difference = 0, energy = 0;
+  for (std::size_t k = 0; k < s.size() && k < s_d.size(); ++k) {
+    const double h = s[k] - (k > 0 ? s[k - 1] : 0.0);
+    const double h_d = s_d[k] - (k > 0 ? s_d[k - 1] : 0.0);
+    difference += (h - h_d) * (h - h_d);
+    energy += h_d * h_d;
+  }
+  p.model_reference_error = std::sqrt(difference / energy);
+  std::size_t settled = 0;
+  for (std::size_t k = 0; k < s.size(); ++k)
+    if (std::abs(s[k] - 1.0) > band) settled = k + 1;
+  p.settling_time_s = settled >= s.size() ? kInfinity : settled * closed_loop.sample_time_s;
+  return p;
+}
+
+}  // namespace
+
+const char* VrftEstimatorName(VrftEstimator estimator) {
+  return estimator == VrftEstimator::kLeastSquares ? "least-squares" : "instrumental-variables";
+}
+
+void VrftOptions::Validate() const {
+  std::ostringstream problem;
+  if (!(reference_settling_fraction > 0.05 && reference_settling_fraction <= 1.0))
+    problem << "reference_settling_fraction = " << reference_settling_fraction
+            << " must lie in (0.05, 1]; ";
+  if (!std::isnan(reference_b0) && !(reference_b0 > 0.0 && reference_b0 < 1.0))
+    problem << "reference_b0 = " << reference_b0 << " must lie in (0, 1); ";
+  if (derivative_poles.empty()) problem << "derivative_poles is empty; ";
+  for (double a : derivative_poles)
+    if (!(a >= 0.0 && a < 1.0)) problem << "derivative pole " << a << " outside [0, 1); ";
+  if (!(transient_tolerance > 0 && transient_tolerance < 0.1))
+    problem << "transient_tolerance = " << transient_tolerance << " must lie in (0, 0.1); ";
+  if (input_whitening_order < 0 || input_whitening_order > 16)
+    problem << "input_whitening_order = " << input_whitening_order << " must lie in [0, 16]; ";
+  if (max_auxiliary_order < 1 || max_auxiliary_order > 6)
+    problem << "max_auxiliary_order = " << max_auxiliary_order << " must lie in [1, 6]; ";
+  if (auxiliary_iterations < 0 || auxiliary_iterations > 20)
+    problem << "auxiliary_iterations = " << auxiliary_iterations << " must lie in [0, 20]; ";
+  if (!(determined_relative_error > 0)) problem << "determined_relative_error must be > 0; ";
+  if (!(least_squares_bias_max > 0)) problem << "least_squares_bias_max must be > 0; ";
+  const std::string text = problem.str();
+  if (!text.empty()) throw std::invalid_argument("VRFT options: " + text.substr(0, text.size() - 2));
+}
+
+TransferFunction VrftAuxiliaryModel::InZ(double sample_time_s) const {
+  TransferFunction g;
+  // B(q)/A(q) with b[0] = 0: (b_1 z^(n-1) + ... + b_n) / (z^n + a_1 z^(n-1) + ... + a_n).
+  g.numerator = Polynomial(std::vector<double>(b.begin() + 1, b.end()));
+  g.denominator = Polynomial(a);
+  g.sample_time_s = sample_time_s;
+  return g;
+}
+
+TransferFunction VrftReferenceModel(double b0, double sample_time_s, int d) {
+  // b0 q^(d+1) / (1 - q + b0 q^(d+1)) = b0 / (z^(d+1) - z^d + b0).
+  std::vector<double> denominator(static_cast<std::size_t>(d) + 2, 0.0);
+  denominator[0] = 1.0;
+  denominator[1] = -1.0;
+  denominator.back() += b0;
+  TransferFunction t;
+  t.numerator = Polynomial::Constant(b0);
+  t.denominator = Polynomial(denominator);
+  t.sample_time_s = sample_time_s;
+  return t;
+}
+
+double VrftReferenceB0(double settling_time_s, double band, double sample_time_s, int d) {
+  const int target = static_cast<int>(std::floor(settling_time_s / sample_time_s + 1e-9));
+  const int horizon = std::max(4 * target, target + 200);
+  auto meets = [&](double b0) {
+    return ReferenceSettlingSamples(b0, d, band, horizon) <= target;
+  };
+  // The fastest b0 on a logarithmic grid, then the least b0 under it that
+  // meets the target (bisection between grid points).
+  std::vector<double> grid;
+  for (int i = 0; i <= 400; ++i) grid.push_back(std::pow(10.0, -5.0 + 5.0 * i / 400.0));
+  int fastest = 0;
+  int fastest_samples = std::numeric_limits<int>::max();
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    const int samples = ReferenceSettlingSamples(grid[i], d, band, horizon);
+    if (samples < fastest_samples) {
+      fastest_samples = samples;
+      fastest = static_cast<int>(i);
+    }
+  }
+  if (fastest_samples > target) return grid[static_cast<std::size_t>(fastest)];
+  int first = fastest;
+  while (first > 0 && meets(grid[static_cast<std::size_t>(first) - 1])) --first;
+  if (first == 0) return grid[0];
+  double lo = grid[static_cast<std::size_t>(first) - 1], hi = grid[static_cast<std::size_t>(first)];
+  for (int it = 0; it < 40; ++it) {
+    const double mid = std::sqrt(lo * hi);
+    (meets(mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+std::optional<PidGains> VrftGains(const Eigen::VectorXd& theta, double a_d, double T) {
+  if (theta.size() < 2) return std::nullopt;
+  const double Kp = theta(0), b_i = theta(1);
+  const double b_d = theta.size() > 2 ? theta(2) : 0.0;
+  if (!(Kp > 0 && b_i > 0 && b_d >= 0) || !std::isfinite(Kp + b_i + b_d)) return std::nullopt;
+  PidGains g;
+  g.Kp = Kp;
+  g.Ti_s = Kp * T / b_i;
+  if (a_d > 0 && b_d > 0) {
+    g.N = b_d / (Kp * a_d);
+    g.Td_s = a_d * g.N * T / (1.0 - a_d);
+  } else {
+    g.Td_s = 0;
+    g.N = 10;
+  }
+  const PidGainsRanges& r = kPidGainsRanges;
+  if (g.Kp < r.Kp_min_V_per_A || g.Kp > r.Kp_max_V_per_A || g.Ti_s < r.Ti_min_s ||
+      g.Ti_s > r.Ti_max_s || g.Td_s > r.Td_max_s || g.N < r.N_min || g.N > r.N_max)
+    return std::nullopt;
+  return g;
+}
+
+DisturbanceResponse StepDisturbanceResponse(const TransferFunction& plant_z, const PidGains& gains,
+                                            int d, double band) {
+  DisturbanceResponse result;
+  result.settling_time_s = kInfinity;
+  const double T = plant_z.sample_time_s;
+  const TransferFunction controller =
+      Series(DiscretePidTransferFunction(gains, T), SampleDelay(d, T));
+  const TransferFunction open_loop = Series(controller, plant_z);
+  const TransferFunction response = Series(plant_z, Sensitivity(open_loop));
+  for (const auto& pole : response.Poles())
+    if (!(std::abs(pole) < 1.0)) return result;
+  const int samples = static_cast<int>(std::ceil(50e-3 / T));
+  const Signal s = DiscreteStep(response, samples);
+  for (double v : s) result.peak_A = std::max(result.peak_A, std::abs(v));
+  std::size_t settled = 0;
+  for (std::size_t k = 0; k < s.size(); ++k)
+    if (std::abs(s[k]) > band * result.peak_A) settled = k + 1;
+  if (settled < s.size()) result.settling_time_s = settled * T;
+  return result;
+}
+
+VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& segments,
+                                const ControlSpec& spec, const VrftOptions& options) {
+  options.Validate();
+  const PhaseSpec& phase_spec = spec.phase(phase);
+  const double T = spec.sample_time_s();
+  const int d = spec.computation_delay_samples;
+
+  VrftPhaseResult result;
+  result.phase = phase;
+  result.sample_time_s = T;
+  result.computation_delay_samples = d;
+  result.estimator = options.estimator;
+
+  PhaseData data;
+  for (const VrftSegment& s : segments) {
+    if (s.e_w_V.size() != s.i_A.size())
+      throw std::invalid_argument("a segment's E_W and current differ in length");
+    Signal u(s.e_w_V.size()), y(s.i_A.size());
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      u[k] = s.e_w_V[k] - s.e_w_V[0];
+      y[k] = s.i_A[k] - s.i_A[0];
+    }
+    data.u.push_back(std::move(u));
+    data.y.push_back(std::move(y));
+  }
+  if (data.u.empty())
+    throw std::invalid_argument(std::string("no ") + PhaseName(phase) + " segment in the logs");
+
+  result.reference_b0 = std::isnan(options.reference_b0)
+                            ? VrftReferenceB0(options.reference_settling_fraction *
+                                                  phase_spec.settling_time_s,
+                                              phase_spec.settling_band, T, d)
+                            : options.reference_b0;
+  const double b0 = result.reference_b0;
+  result.reference_model = VrftReferenceModel(b0, T, d);
+  {
+    const int horizon = static_cast<int>(std::ceil(8 * phase_spec.settling_time_s / T)) + 200;
+    const int samples = ReferenceSettlingSamples(b0, d, phase_spec.settling_band, horizon);
+    result.reference_settling_time_s = samples > horizon ? kInfinity : samples * T;
+  }
+  const QPolynomial D = ReferenceDenominator(b0, d);
+  const QPolynomial A_u = WhiteningFilter(data, options.input_whitening_order);
+  result.auxiliary = AuxiliaryModel(data, options);
+  std::vector<Signal> dx;
+  for (const Signal& u : data.u) dx.push_back(Forced(result.auxiliary, u));
+  const TransferFunction g_aux = result.auxiliary.InZ(T);
+  const int horizon = std::max(static_cast<int>(std::ceil(8 * phase_spec.settling_time_s / T)), 400);
+
+  struct Candidate {
+    double a_d = 0;
+    Regression reg;
+    Eigen::VectorXd theta_iv, theta_ls;
+    PidGains gains;
+    Prediction prediction;
+  };
+  std::optional<Candidate> best;
+  std::string last_problem = "no derivative pole gave valid gains";
+  for (double a_d : options.derivative_poles) {
+    Candidate c;
+    c.a_d = a_d;
+    c.reg = BuildRegression(data, dx, A_u, D, b0, d, a_d, options.transient_tolerance);
+    if (c.reg.t.size() < 10 * c.reg.Phi.cols()) {
+      last_problem = "the segments are shorter than the filters' transient (" +
+                     std::to_string(c.reg.transient_rows) + " samples)";
+      continue;
+    }
+    try {
+      c.theta_ls = SolveScaled(c.reg.Phi, c.reg.Phi, c.reg.t);
+      c.theta_iv = SolveScaled(c.reg.Z, c.reg.Phi, c.reg.t);
+    } catch (const std::invalid_argument&) {
+      last_problem = "the regressors are singular";
+      continue;
+    }
+    const Eigen::VectorXd& theta =
+        options.estimator == VrftEstimator::kLeastSquares ? c.theta_ls : c.theta_iv;
+    const auto gains = VrftGains(theta, a_d, T);
+    if (!gains) {
+      last_problem = "theta = (" + std::to_string(theta(0)) + ", " + std::to_string(theta(1)) +
+                     (theta.size() > 2 ? ", " + std::to_string(theta(2)) : std::string()) +
+                     ") gives no valid PID";
+      continue;
+    }
+    c.gains = *gains;
+    const TransferFunction open_loop = Series(
+        Series(DiscretePidTransferFunction(c.gains, T), SampleDelay(d, T)), g_aux);
+    c.prediction = Predict(ClosedLoop(open_loop), result.reference_model,
+                           phase_spec.settling_band, horizon);
+    // A stable predicted loop before any unstable one; then a derivative
+    // must bring the loop 1 % nearer T_d than a simpler controller.
+    const bool better =
+        !best || (c.prediction.stable && !best->prediction.stable) ||
+        (c.prediction.stable == best->prediction.stable &&
+         c.prediction.model_reference_error < 0.99 * best->prediction.model_reference_error);
+    if (better) best = std::move(c);
+  }
+  if (!best) throw std::invalid_argument(std::string(PhaseName(phase)) + ": " + last_problem);
+
+  Candidate& c = *best;
+  result.a_d = c.a_d;
+  result.theta_instrumental = c.theta_iv;
+  result.theta_least_squares = c.theta_ls;
+  result.theta = options.estimator == VrftEstimator::kLeastSquares ? c.theta_ls : c.theta_iv;
+  result.least_squares_Kp_bias = c.theta_ls(0) / c.theta_iv(0) - 1.0;
+  result.gains = c.gains;
+  result.gains_valid = true;
+  result.segments = c.reg.segments;
+  result.rows = static_cast<int>(c.reg.t.size());
+  result.transient_rows_per_segment = c.reg.transient_rows;
+  const Eigen::VectorXd residual = c.reg.t - c.reg.Phi * result.theta;
+  result.vrft_cost = residual.squaredNorm() / static_cast<double>(residual.size());
+  result.covariance = Covariance(
+      c.reg, options.estimator == VrftEstimator::kLeastSquares ? c.reg.Phi : c.reg.Z, residual);
+  result.Kp_relative_error = std::sqrt(result.covariance(0, 0)) / std::abs(result.theta(0));
+  result.b_i_relative_error = std::sqrt(result.covariance(1, 1)) / std::abs(result.theta(1));
+  result.b_i_determined = result.b_i_relative_error <= options.determined_relative_error;
+  result.predicted_stable = c.prediction.stable;
+  result.predicted_model_reference_error = c.prediction.model_reference_error;
+  result.predicted_settling_time_s = c.prediction.settling_time_s;
+  const DisturbanceResponse disturbance =
+      StepDisturbanceResponse(g_aux, result.gains, d, phase_spec.settling_band);
+  result.predicted_disturbance_peak_A = disturbance.peak_A;
+  result.predicted_disturbance_settling_s = disturbance.settling_time_s;
+
+  std::ostringstream m;
+  m << PhaseName(phase) << ": VRFT (" << VrftEstimatorName(options.estimator) << ") "
+    << (c.a_d == 0 ? std::string("PI") : "PID with a_d = " + std::to_string(c.a_d))
+    << " from " << result.segments << " segments, " << result.rows << " rows ("
+    << result.transient_rows_per_segment << " transient rows dropped per segment); T_d settles in "
+    << result.reference_settling_time_s * 1e6 << " us; predicted loop settles in "
+    << result.predicted_settling_time_s * 1e6 << " us, model-reference error "
+    << result.predicted_model_reference_error;
+  if (!result.b_i_determined)
+    m << "; b_i is not well determined by these logs (relative standard error "
+      << result.b_i_relative_error << ")";
+  if (options.estimator == VrftEstimator::kLeastSquares &&
+      std::abs(result.least_squares_Kp_bias) > options.least_squares_bias_max)
+    m << "; least squares is biased by the current's noise: its Kp is "
+      << result.least_squares_Kp_bias * 100 << " % off the instrumental-variables estimate";
+  result.message = m.str();
+  return result;
+}
+
+}  // namespace gmaw

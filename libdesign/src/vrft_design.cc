@@ -1,0 +1,194 @@
+#include "gmaw/design/vrft_design.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "gmaw/core/errors.h"
+#include "gmaw/core/file_io.h"
+
+namespace gmaw {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json Number(double value) { return std::isfinite(value) ? Json(value) : Json(); }
+
+Json Vector(const Eigen::VectorXd& v) {
+  Json j = Json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) j.push_back(Number(v(i)));
+  return j;
+}
+
+// Sorted sample indices -> a flag per sample.
+std::vector<bool> Flags(std::size_t n, const std::vector<std::size_t>& indices) {
+  std::vector<bool> flags(n, false);
+  for (std::size_t k : indices)
+    if (k < n) flags[k] = true;
+  return flags;
+}
+
+}  // namespace
+
+VrftPhaseSegments VrftSegmentsFromLogs(const std::vector<WeldLog>& logs, const ControlSpec& spec) {
+  VrftPhaseSegments out;
+  SegmentationOptions segmentation;
+  segmentation.threshold_V = spec.switching.u_arc_threshold_V;
+  for (const WeldLog& log : logs) {
+    if (!log.Metadata("design_sha256").empty())
+      throw InputError(log.path +
+                       ": a closed-loop log (its metadata names the design that ran it): VRFT "
+                       "needs an open-loop experiment, whose E_W does not depend on the "
+                       "current's noise (the firmware's excitation build, or gmaw-sim "
+                       "--excitation prbs)");
+    if (!log.has_source_voltage() || !log.has_current() || !log.has_joint_voltage())
+      throw InputError(log.path +
+                       ": VRFT needs the source voltage E_W, the current and the joint "
+                       "voltage (columns e_w_V, i_w_A, u_arc_V)");
+    // A log from the reader knows its rate; one from the simulator, its clock.
+    const double rate_Hz =
+        log.rate_Hz > 0 ? log.rate_Hz
+        : log.size() > 1 ? static_cast<double>(log.size() - 1) / (log.time_s[log.size() - 1] - log.time_s[0])
+                         : 0.0;
+    const double ratio = rate_Hz / spec.control_rate_Hz;
+    const int m = static_cast<int>(std::lround(ratio));
+    if (m < 1 || std::abs(ratio - m) > 1e-3 * m) {
+      std::ostringstream s;
+      s << log.path << ": its rate " << rate_Hz << " Hz is not a whole multiple of the "
+        << "spec's control rate " << spec.control_rate_Hz
+        << " Hz: VRFT tunes the PID at the rate it runs, from data at that rate (log the "
+           "experiment at the control rate, or at a multiple of it)";
+      throw InputError(s.str());
+    }
+    VrftLogSummary summary;
+    summary.path = log.path;
+    if (!log.path.empty()) summary.sha256 = Sha256OfFile(log.path);
+    summary.rate_Hz = rate_Hz;
+    summary.decimation = m;
+    std::vector<bool> bad = Flags(log.size(), log.current_saturated);
+    const std::vector<bool> voltage_bad = Flags(log.size(), log.voltage_saturated);
+    for (std::size_t k = 0; k < bad.size(); ++k) bad[k] = bad[k] || voltage_bad[k];
+    for (const SamplingGap& gap : log.gaps)
+      if (gap.index < bad.size()) bad[gap.index] = true;
+    for (const PhaseSegment& seg : SegmentPhases(log, segmentation)) {
+      bool usable = true;
+      for (std::size_t k = seg.begin; k < seg.end && usable; ++k) usable = !bad[k];
+      if (!usable) {
+        ++summary.segments_left_out;
+        continue;
+      }
+      // Control periods [j m, (j + 1) m) wholly inside the segment.
+      const std::size_t first = (seg.begin + static_cast<std::size_t>(m) - 1) / m;
+      const std::size_t last = seg.end / m;  // exclusive
+      VrftSegment s;
+      for (std::size_t j = first; j < last; ++j) {
+        double e_w = 0;
+        for (int r = 0; r < m; ++r) e_w += log.e_w_V[j * m + static_cast<std::size_t>(r)];
+        s.e_w_V.push_back(e_w / m);
+        s.i_A.push_back(log.i_w_A[j * m]);
+      }
+      if (s.i_A.size() < 4) continue;
+      if (seg.phase == Phase::kShortCircuit) {
+        out.short_circuit.push_back(std::move(s));
+        ++summary.short_circuit_segments;
+      } else {
+        out.arc.push_back(std::move(s));
+        ++summary.arc_segments;
+      }
+    }
+    out.logs.push_back(summary);
+  }
+  return out;
+}
+
+VrftDesign DesignVrft(const VrftPhaseSegments& segments, const ControlSpec& spec,
+                      const VrftOptions& options) {
+  VrftDesign design;
+  design.options = options;
+  design.logs = segments.logs;
+  std::ostringstream message;
+  bool meets = true;
+  for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
+    VrftPhaseResult result;
+    try {
+      result = DesignPhaseVrft(phase, segments.phase(phase), spec, options);
+    } catch (const std::invalid_argument& e) {
+      std::string logs;
+      for (const auto& l : segments.logs) logs += (logs.empty() ? "" : ", ") + l.path;
+      throw InputError(logs + ": VRFT: " + e.what());
+    }
+    const double t_s = spec.phase(phase).settling_time_s;
+    bool phase_meets = result.gains_valid && result.predicted_stable &&
+                       result.predicted_settling_time_s <= t_s;
+    if (options.estimator == VrftEstimator::kLeastSquares &&
+        std::abs(result.least_squares_Kp_bias) > options.least_squares_bias_max)
+      phase_meets = false;
+    if (!(result.predicted_settling_time_s <= t_s))
+      result.message += "; the loop predicted from the data settles later than the spec's " +
+                        std::to_string(t_s * 1e6) + " us";
+    meets = meets && phase_meets;
+    message << (phase == Phase::kArc ? "\n" : "") << result.message;
+    (phase == Phase::kShortCircuit ? design.short_circuit : design.arc) = std::move(result);
+  }
+  design.meets_spec = meets;
+  design.message = message.str();
+  return design;
+}
+
+Json VrftPhaseToJson(const VrftPhaseResult& r) {
+  Json j;
+  j["estimator"] = VrftEstimatorName(r.estimator);
+  j["reference_model"]["form"] = "b0 / (z^(d+1) - z^d + b0)";
+  j["reference_model"]["b0"] = r.reference_b0;
+  j["reference_model"]["d"] = r.computation_delay_samples;
+  j["reference_model"]["settling_time_s"] = Number(r.reference_settling_time_s);
+  j["segments"] = r.segments;
+  j["rows"] = r.rows;
+  j["transient_rows_per_segment"] = r.transient_rows_per_segment;
+  j["a_d"] = r.a_d;
+  j["theta"] = Vector(r.theta);
+  j["theta_instrumental_variables"] = Vector(r.theta_instrumental);
+  j["theta_least_squares"] = Vector(r.theta_least_squares);
+  j["least_squares_Kp_bias"] = Number(r.least_squares_Kp_bias);
+  j["Kp_relative_standard_error"] = Number(r.Kp_relative_error);
+  j["b_i_relative_standard_error"] = Number(r.b_i_relative_error);
+  j["b_i_determined"] = r.b_i_determined;
+  j["vrft_cost"] = Number(r.vrft_cost);
+  j["auxiliary_model"]["order"] = r.auxiliary.order;
+  j["auxiliary_model"]["a"] = r.auxiliary.a;
+  j["auxiliary_model"]["b"] = r.auxiliary.b;
+  j["auxiliary_model"]["simulation_rms_A"] = Number(r.auxiliary.simulation_rms_A);
+  j["predicted"]["stable"] = r.predicted_stable;
+  j["predicted"]["model_reference_error"] = Number(r.predicted_model_reference_error);
+  j["predicted"]["settling_time_s"] = Number(r.predicted_settling_time_s);
+  j["predicted"]["disturbance_peak_A_per_V"] = Number(r.predicted_disturbance_peak_A);
+  j["predicted"]["disturbance_settling_time_s"] = Number(r.predicted_disturbance_settling_s);
+  j["message"] = r.message;
+  return j;
+}
+
+Json VrftDesignToJson(const VrftDesign& design) {
+  Json j;
+  j["estimator"] = VrftEstimatorName(design.options.estimator);
+  j["reference_settling_fraction"] = design.options.reference_settling_fraction;
+  Json logs = Json::array();
+  for (const VrftLogSummary& l : design.logs) {
+    Json e;
+    e["path"] = l.path;
+    e["sha256"] = l.sha256;
+    e["rate_Hz"] = l.rate_Hz;
+    e["decimation"] = l.decimation;
+    e["short_circuit_segments"] = l.short_circuit_segments;
+    e["arc_segments"] = l.arc_segments;
+    e["segments_left_out"] = l.segments_left_out;
+    logs.push_back(e);
+  }
+  j["logs"] = logs;
+  j["short_circuit"] = VrftPhaseToJson(design.short_circuit);
+  j["arc"] = VrftPhaseToJson(design.arc);
+  j["meets_spec_from_data"] = design.meets_spec;
+  j["message"] = design.message;
+  return j;
+}
+
+}  // namespace gmaw

@@ -1,0 +1,193 @@
+// VRFT (vrft.h, vrft_design.h): the classic consistency test on the arc,
+// whose first-order plant makes the ideal controller of the reference
+// model a PI, and the design of both phases from simulated PRBS logs.
+
+#include <cmath>
+#include <numeric>
+
+#include <gtest/gtest.h>
+
+#include "gmaw/design/controller_design.h"
+#include "gmaw/design/vrft.h"
+#include "gmaw/design/vrft_design.h"
+#include "gmaw/controller/discrete_pid.h"
+#include "gmaw/core/errors.h"
+#include "gmaw/design/time_response.h"
+#include "gmaw/sim/process_simulator.h"
+#include "testing/paper_inputs.h"
+
+namespace gmaw {
+namespace {
+
+// The experiment: 2 s at 100 kHz, E_W = 21.1 V +/- 3 V PRBS with
+// a 3-sample clock (0.443 f_s / f_hi = 3.2), current noise 3 A.
+ProcessSimulationOptions PrbsExperiment(std::uint64_t seed, double noise_A) {
+  ProcessSimulationOptions o;
+  o.duration_s = 2.0;
+  o.seed = seed;
+  o.excitation.kind = ExcitationKind::kPrbs;
+  o.excitation.e_w_V = 21.1;
+  o.excitation.amplitude_V = 3.0;
+  o.excitation.band_high_Hz = 14000;
+  o.excitation.band_low_Hz = 20;
+  o.acquisition.rate_Hz = 100000;
+  o.acquisition.current_noise_sd_A = noise_A;
+  o.acquisition.voltage_noise_sd_V = noise_A > 0 ? 0.25 : 0.0;
+  o.acquisition.adc_bits = noise_A > 0 ? 12 : 0;
+  return o;
+}
+
+// The ideal controller of T_d for the arc's sampled plant
+// P = b q / (1 - p q), p = exp(-R T / L), b = (1 - p) / R, R = R_L + R_arc:
+// C* = T_d / (q^d P (1 - T_d)) = (b0 / b) (1 - p q) / (1 - q), that is
+// Kp* = b0 p / b and b_i* = b0 (1 - p) / b.
+Eigen::Vector2d IdealArcPi(const CircuitModel& model, double b0, double T) {
+  const double R = model.known.RL_ohm + model.arc.R_arc_ohm;
+  const double p = std::exp(-R * T / model.known.L_H);
+  const double b = (1 - p) / R;
+  return {b0 * p / b, b0 * (1 - p) / b};
+}
+
+VrftPhaseSegments SegmentsOf(const std::vector<WeldLog>& logs, const ControlSpec& spec) {
+  return VrftSegmentsFromLogs(logs, spec);
+}
+
+TEST(VrftConsistency, NoiseFreeArcDataGiveTheIdealPiToOnePartInAMillion) {
+  const CircuitModel model = testing::PaperModel();
+  const ControlSpec spec = testing::PaperSpec();
+  const ProcessSimulation sim = SimulateProcess(model, PrbsExperiment(3, 0.0));
+  const VrftPhaseSegments segments = SegmentsOf({sim.log}, spec);
+  VrftOptions options;
+  options.derivative_poles = {0.0};
+  options.transient_tolerance = 1e-10;
+  const VrftPhaseResult r = DesignPhaseVrft(Phase::kArc, segments.arc, spec, options);
+  const Eigen::Vector2d ideal = IdealArcPi(model, r.reference_b0, spec.sample_time_s());
+  // Noise-free data and the controller in the class: the criterion's
+  // minimum is exact, up to the filters' transient left in the rows (below
+  // 1e-10 of its start) and the float32 log.
+  constexpr double kExact = 1e-6;
+  EXPECT_NEAR(r.theta_instrumental(0) / ideal(0), 1.0, kExact) << r.message;
+  EXPECT_NEAR(r.theta_instrumental(1) / ideal(1), 1.0, kExact) << r.message;
+  EXPECT_NEAR(r.theta_least_squares(0) / ideal(0), 1.0, kExact);
+  EXPECT_NEAR(r.theta_least_squares(1) / ideal(1), 1.0, kExact);
+}
+
+}  // namespace
+}  // namespace gmaw
+namespace gmaw {
+namespace {
+
+#ifdef GMAW_SANITIZER_BUILD
+constexpr int kNoisySeeds = 2;
+#else
+constexpr int kNoisySeeds = 6;
+#endif
+
+// With 3 A of current noise (the regressor's signal-to-noise ratio some
+// -10 dB in the arc) the instrumental-variables Kp stays near the ideal
+// one and least squares shrinks it by orders of magnitude (errors in
+// variables). The tolerance is what one 2 s log gives: Kp's standard
+// error is about 2 % (the sandwich of vrft.h), so a seed lies within 3
+// standard errors and the mean of the seeds within 3 %.
+TEST(VrftConsistency, NoisyArcLogsKeepTheInstrumentalKpAndShrinkTheLeastSquaresOne) {
+  const CircuitModel model = testing::PaperModel();
+  const ControlSpec spec = testing::PaperSpec();
+  constexpr double kSeedTolerance = 0.07;
+  constexpr double kMeanTolerance = 0.03;
+  double sum = 0;
+  for (int seed = 1; seed <= kNoisySeeds; ++seed) {
+    const ProcessSimulation sim =
+        SimulateProcess(model, PrbsExperiment(static_cast<std::uint64_t>(seed), 3.0));
+    const VrftPhaseSegments segments = SegmentsOf({sim.log}, spec);
+    VrftOptions options;
+    options.derivative_poles = {0.0};
+    const VrftPhaseResult r = DesignPhaseVrft(Phase::kArc, segments.arc, spec, options);
+    const Eigen::Vector2d ideal = IdealArcPi(model, r.reference_b0, spec.sample_time_s());
+    const double ratio = r.theta_instrumental(0) / ideal(0);
+    EXPECT_NEAR(ratio, 1.0, kSeedTolerance) << "seed " << seed << ": " << r.message;
+    EXPECT_LT(r.Kp_relative_error, 0.05) << "seed " << seed;
+    // The bias least squares shows: Kp 20 to several hundred times too small.
+    EXPECT_LT(r.theta_least_squares(0), 0.05 * ideal(0)) << "seed " << seed;
+    EXPECT_LT(r.least_squares_Kp_bias, -0.9);
+    sum += ratio;
+  }
+  EXPECT_NEAR(sum / kNoisySeeds, 1.0, kMeanTolerance);
+}
+
+TEST(VrftReference, TheReferenceModelSettlesWithinItsTargetAndHasUnitGain) {
+  constexpr double T = 1e-5;
+  for (int d : {0, 1, 2}) {
+    for (double target : {100e-6, 400e-6, 2e-3}) {
+      const double b0 = VrftReferenceB0(target, 0.05, T, d);
+      const TransferFunction t_d = VrftReferenceModel(b0, T, d);
+      EXPECT_NEAR(t_d.StaticGain(), 1.0, 1e-12);
+      const TimeResponse step = StepResponse(t_d, 10 * target);
+      const StepCharacteristics c = CharacteristicsOf(step, 0.05);
+      EXPECT_LE(c.settling_time_s, target + 1e-12) << "d " << d << " target " << target;
+      // The least b0 that meets it: 2 % less misses.
+      const TimeResponse slower = StepResponse(VrftReferenceModel(0.98 * b0, T, d), 10 * target);
+      EXPECT_GT(CharacteristicsOf(slower, 0.05).settling_time_s, target - T)
+          << "d " << d << " target " << target;
+    }
+  }
+}
+
+TEST(VrftGains, ThetaMapsToTheFirmwaresCoefficients) {
+  constexpr double T = 1e-5;
+  Eigen::Vector3d theta(2.0, 0.01, 0.5);
+  const auto gains = VrftGains(theta, 0.6, T);
+  ASSERT_TRUE(gains.has_value());
+  const controller::PidCoefficients c =
+      controller::MakePidCoefficients(gains->Kp, gains->Ti_s, gains->Td_s, gains->N, T);
+  EXPECT_FLOAT_EQ(c.Kp, 2.0f);
+  EXPECT_FLOAT_EQ(c.b_i, 0.01f);
+  EXPECT_FLOAT_EQ(c.a_d, 0.6f);
+  EXPECT_FLOAT_EQ(c.b_d, 0.5f);
+  EXPECT_FALSE(VrftGains(Eigen::Vector2d(2.0, -0.01), 0.0, T).has_value());
+  EXPECT_FALSE(VrftGains(Eigen::Vector3d(2.0, 0.01, -0.5), 0.6, T).has_value());
+}
+
+TEST(VrftLogs, RefusesAClosedLoopLogAndARateThatIsNotAMultipleOfTheControlRate) {
+  const CircuitModel model = testing::PaperModel();
+  const ControlSpec spec = testing::PaperSpec();
+  ProcessSimulationOptions o = PrbsExperiment(1, 3.0);
+  o.duration_s = 0.05;
+  ProcessSimulation sim = SimulateProcess(model, o);
+  sim.log.path = "closed.csv";
+  sim.log.metadata.emplace_back("design_sha256", "0123");
+  try {
+    VrftSegmentsFromLogs({sim.log}, spec);
+    ADD_FAILURE() << "a closed-loop log was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("closed.csv: a closed-loop log"), std::string::npos)
+        << e.what();
+  }
+  o.acquisition.rate_Hz = 150000;
+  ProcessSimulation fast = SimulateProcess(model, o);
+  fast.log.path = "fast.csv";
+  try {
+    VrftSegmentsFromLogs({fast.log}, spec);
+    ADD_FAILURE() << "a 150 kHz log was taken for a 100 kHz loop";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a whole multiple"), std::string::npos) << e.what();
+  }
+}
+
+TEST(VrftLogs, AConstantEwIsRefusedAsNotExcited) {
+  const CircuitModel model = testing::PaperModel();
+  const ControlSpec spec = testing::PaperSpec();
+  ProcessSimulationOptions o = PrbsExperiment(1, 3.0);
+  o.excitation.kind = ExcitationKind::kConstant;
+  o.duration_s = 0.3;
+  const ProcessSimulation sim = SimulateProcess(model, o);
+  const VrftPhaseSegments segments = VrftSegmentsFromLogs({sim.log}, spec);
+  try {
+    DesignVrft(segments, spec);
+    ADD_FAILURE() << "a constant E_W was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("excited"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace gmaw
