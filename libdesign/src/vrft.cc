@@ -83,6 +83,15 @@ int ReferenceSettlingSamples(double b0, int d, double band, int horizon) {
   return settled;
 }
 
+// The first sample from which y stays within band x scale of final (the
+// signal's length + 1: not settled).
+std::size_t SettledFrom(const Signal& y, double final_value, double band_abs) {
+  std::size_t settled = 0;
+  for (std::size_t k = 0; k < y.size(); ++k)
+    if (std::abs(y[k] - final_value) > band_abs) settled = k + 1;
+  return settled >= y.size() ? y.size() + 1 : settled;
+}
+
 // The samples a filter whose slowest (double) pole has radius rho needs
 // for its free response to fall to `tolerance`.
 int DecaySamples(double rho, double tolerance) {
@@ -123,6 +132,10 @@ struct PhaseData {
 
 // The auxiliary model's poles may lie this far out (see FitAuxiliaryModel).
 constexpr double kAuxiliaryPoleRadiusMax = 1.02;
+// A derivative is taken when it brings the predicted loop this much nearer
+// T_d than the PI (or a smaller a_d): it costs noise gain and phase under
+// lags the data do not show.
+constexpr double kDerivativeGain = 0.8;
 // Between passes, the model's poles are kept within this radius.
 constexpr double kAuxiliaryStabilisedRadius = 0.9999;
 
@@ -223,61 +236,58 @@ std::optional<VrftAuxiliaryModel> FitAuxiliaryModel(const PhaseData& data, int n
   const std::size_t P = 2 * N;
   for (int pass = 0; pass <= iterations; ++pass) {
     const std::size_t first = pass == 0 ? 2 * N : N;
-    std::vector<double> entries_phi, entries_z, entries_t;
+    // The normal equations of the instruments, accumulated segment by
+    // segment with each segment's mean taken out:
+    //   sum (z - z_bar)(phi - phi_bar)^T = sum z phi^T - n z_bar phi_bar^T.
+    const Eigen::Index PP = static_cast<Eigen::Index>(P);
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(PP, PP);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(PP);
+    Eigen::VectorXd phi(PP), z(PP);
     std::size_t rows = 0;
     for (std::size_t s = 0; s < data.y.size(); ++s) {
       const Signal& y = data.y[s];
       const Signal& u = data.u[s];
       if (y.size() <= first + 2) continue;
       const Signal x = pass > 0 ? Filter(model.b, model.a, u) : Signal();
-      const std::size_t row0 = rows;
+      Eigen::MatrixXd S_zphi = Eigen::MatrixXd::Zero(PP, PP);
+      Eigen::VectorXd S_zt = Eigen::VectorXd::Zero(PP), S_z = Eigen::VectorXd::Zero(PP),
+                      S_phi = Eigen::VectorXd::Zero(PP);
+      double S_t = 0;
       for (std::size_t k = first; k < y.size(); ++k) {
-        for (std::size_t i = 1; i <= N; ++i) entries_phi.push_back(-y[k - i]);
-        for (std::size_t i = 1; i <= N; ++i) entries_phi.push_back(u[k - i]);
+        for (std::size_t i = 1; i <= N; ++i) {
+          phi(static_cast<Eigen::Index>(i - 1)) = -y[k - i];
+          phi(static_cast<Eigen::Index>(N + i - 1)) = u[k - i];
+        }
         if (pass == 0) {
-          for (std::size_t i = 1; i <= 2 * N; ++i) entries_z.push_back(u[k - i]);
+          for (std::size_t i = 1; i <= 2 * N; ++i) z(static_cast<Eigen::Index>(i - 1)) = u[k - i];
         } else {
-          for (std::size_t i = 1; i <= N; ++i) entries_z.push_back(-x[k - i]);
-          for (std::size_t i = 1; i <= N; ++i) entries_z.push_back(u[k - i]);
+          for (std::size_t i = 1; i <= N; ++i) {
+            z(static_cast<Eigen::Index>(i - 1)) = -x[k - i];
+            z(static_cast<Eigen::Index>(N + i - 1)) = u[k - i];
+          }
         }
-        entries_t.push_back(y[k]);
-        ++rows;
+        S_zphi.noalias() += z * phi.transpose();
+        S_zt += z * y[k];
+        S_z += z;
+        S_phi += phi;
+        S_t += y[k];
       }
-      // The segment's constant out: every column relative to its mean.
-      const double count = static_cast<double>(rows - row0);
-      for (std::size_t c = 0; c < P; ++c) {
-        double mean_phi = 0, mean_z = 0;
-        for (std::size_t r = row0; r < rows; ++r) {
-          mean_phi += entries_phi[r * P + c];
-          mean_z += entries_z[r * P + c];
-        }
-        mean_phi /= count;
-        mean_z /= count;
-        for (std::size_t r = row0; r < rows; ++r) {
-          entries_phi[r * P + c] -= mean_phi;
-          entries_z[r * P + c] -= mean_z;
-        }
-      }
-      double mean_t = 0;
-      for (std::size_t r = row0; r < rows; ++r) mean_t += entries_t[r];
-      mean_t /= count;
-      for (std::size_t r = row0; r < rows; ++r) entries_t[r] -= mean_t;
+      const double n_rows = static_cast<double>(y.size() - first);
+      A += S_zphi - S_z * S_phi.transpose() / n_rows;
+      rhs += S_zt - S_z * (S_t / n_rows);
+      rows += y.size() - first;
     }
     if (rows < 8 * P) return std::nullopt;
-    const Eigen::Index R = static_cast<Eigen::Index>(rows);
-    const Eigen::Index PP = static_cast<Eigen::Index>(P);
-    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    const Eigen::MatrixXd Phi = Eigen::Map<const RowMajor>(entries_phi.data(), R, PP);
-    const Eigen::MatrixXd Z = Eigen::Map<const RowMajor>(entries_z.data(), R, PP);
-    const Eigen::VectorXd t = Eigen::Map<const Eigen::VectorXd>(entries_t.data(), R);
-    Eigen::VectorXd theta;
-    try {
-      // Square instruments in every pass: the first pass's 2n delayed
-      // inputs are as many as the parameters.
-      theta = SolveScaled(Z, Phi, t);
-    } catch (const std::invalid_argument&) {
-      return std::nullopt;
+    Eigen::VectorXd scale(PP);
+    for (Eigen::Index j = 0; j < PP; ++j) {
+      const double m = A.col(j).cwiseAbs().maxCoeff();
+      scale(j) = m > 0 ? 1.0 / m : 1.0;
     }
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(A * scale.asDiagonal());
+    if (lu.rank() < PP) return std::nullopt;
+    // Square instruments in every pass: the first pass's 2n delayed
+    // inputs are as many as the parameters.
+    const Eigen::VectorXd theta = scale.asDiagonal() * lu.solve(rhs);
     model.a.assign(N + 1, 0.0);
     model.b.assign(N + 1, 0.0);
     model.a[0] = 1.0;
@@ -345,58 +355,93 @@ struct Regression {
   int segments = 0;
 };
 
-Regression BuildRegression(const PhaseData& data, const std::vector<Signal>& dx,
-                           const QPolynomial& A_u, const QPolynomial& D, double b0, int d,
-                           double a_d, double tolerance) {
+// (1 - q)^-1 p for a p with a root at q = 1 (synthetic division).
+QPolynomial DivideByDifference(const QPolynomial& p) {
+  QPolynomial out(p.size() - 1, 0.0);
+  double carry = 0;
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+    carry += p[i];
+    out[i] = carry;
+  }
+  return out;
+}
+
+// The regressors that do not depend on a_d, per segment: phi_P, phi_I,
+// their instruments and t, from rest.
+struct ReferenceSignals {
+  std::vector<Signal> fP, fI, zP, zI, ft;
+  QPolynomial numerator_D, denominator_D2;
+  int transient_base = 0;  // the filters' numerator length
+  double radius = 0;       // the reference's slowest pole
+};
+
+ReferenceSignals FilterForReference(const PhaseData& data, const std::vector<Signal>& x,
+                                    const QPolynomial& A_u, const VrftReference& reference,
+                                    int d) {
+  // phi = A_u q^d S_d^2 beta / D^2 with S_d = 1 - T_d = sensitivity / D,
+  // t = A_u T_d S_d = A_u numerator sensitivity / D^2.
+  ReferenceSignals r;
+  const QPolynomial D2 = Multiply(reference.denominator, reference.denominator);
+  const QPolynomial S2 = Multiply(reference.sensitivity, reference.sensitivity);
+  const QPolynomial common_num = Multiply(A_u, Delay(d));  // A_u q^d
+  const QPolynomial numerator_P = Multiply(common_num, S2);
+  const QPolynomial numerator_I = Multiply(common_num, DivideByDifference(S2));
+  r.numerator_D = Multiply(numerator_P, Difference(1));
+  r.denominator_D2 = D2;
+  const QPolynomial numerator_t =
+      Multiply(A_u, Multiply(reference.numerator, reference.sensitivity));
+  r.transient_base = static_cast<int>(std::max(r.numerator_D.size(), numerator_t.size()));
+  r.radius = PoleRadius(reference.denominator);
+  for (std::size_t s = 0; s < data.y.size(); ++s) {
+    r.fP.push_back(Filter(numerator_P, D2, data.y[s]));
+    r.fI.push_back(Filter(numerator_I, D2, data.y[s]));
+    r.zP.push_back(Filter(numerator_P, D2, x[s]));
+    r.zI.push_back(Filter(numerator_I, D2, x[s]));
+    r.ft.push_back(Filter(numerator_t, D2, data.u[s]));
+  }
+  return r;
+}
+
+Regression BuildRegression(const PhaseData& data, const std::vector<Signal>& x,
+                           const ReferenceSignals& f, double a_d, double tolerance) {
   const bool pi = a_d == 0.0;
   const Eigen::Index p = pi ? 2 : 3;
-  const QPolynomial D2 = Multiply(D, D);
-  const QPolynomial common_num = Multiply(A_u, Delay(d));  // A_u q^d
-  const QPolynomial numerator_P = Multiply(common_num, Difference(2));
-  const QPolynomial numerator_I = Multiply(common_num, Difference(1));
-  const QPolynomial numerator_D = Multiply(common_num, Difference(3));
-  const QPolynomial denominator_D = Multiply(D2, {1.0, -a_d});
-  const QPolynomial numerator_t = Multiply(Multiply(A_u, Multiply({b0}, Delay(d + 1))), Difference(1));
-  const double rho = std::max(PoleRadius(D), a_d);
-  const std::size_t longest = std::max(numerator_D.size(), numerator_t.size());
-  const int transient = static_cast<int>(longest) + DecaySamples(rho, tolerance);
+  const QPolynomial denominator_D = Multiply(f.denominator_D2, {1.0, -a_d});
+  const double rho = std::max(f.radius, a_d);
+  const int transient = f.transient_base + DecaySamples(rho, tolerance);
 
-  std::vector<double> phi, z, t;
   Regression reg;
   reg.transient_rows = transient;
   Eigen::Index rows = 0;
+  for (const Signal& y : data.y)
+    if (y.size() > static_cast<std::size_t>(transient) + 2)
+      rows += static_cast<Eigen::Index>(y.size()) - transient;
+  reg.Phi.resize(rows, p);
+  reg.Z.resize(rows, p);
+  reg.t.resize(rows);
+  Eigen::Index row = 0;
   for (std::size_t s = 0; s < data.y.size(); ++s) {
-    const Signal& dy = data.y[s];
-    if (dy.size() <= static_cast<std::size_t>(transient) + 2) continue;
-    const Signal fP = Filter(numerator_P, D2, dy);
-    const Signal fI = Filter(numerator_I, D2, dy);
-    const Signal zP = Filter(numerator_P, D2, dx[s]);
-    const Signal zI = Filter(numerator_I, D2, dx[s]);
+    const Signal& y = data.y[s];
+    if (y.size() <= static_cast<std::size_t>(transient) + 2) continue;
     Signal fD, zD;
     if (!pi) {
-      fD = Filter(numerator_D, denominator_D, dy);
-      zD = Filter(numerator_D, denominator_D, dx[s]);
+      fD = Filter(f.numerator_D, denominator_D, y);
+      zD = Filter(f.numerator_D, denominator_D, x[s]);
     }
-    const Signal ft = Filter(numerator_t, D2, data.u[s]);
-    for (std::size_t k = static_cast<std::size_t>(transient); k < dy.size(); ++k) {
-      phi.push_back(fP[k]);
-      phi.push_back(fI[k]);
-      z.push_back(zP[k]);
-      z.push_back(zI[k]);
+    for (std::size_t k = static_cast<std::size_t>(transient); k < y.size(); ++k, ++row) {
+      reg.Phi(row, 0) = f.fP[s][k];
+      reg.Phi(row, 1) = f.fI[s][k];
+      reg.Z(row, 0) = f.zP[s][k];
+      reg.Z(row, 1) = f.zI[s][k];
       if (!pi) {
-        phi.push_back(fD[k]);
-        z.push_back(zD[k]);
+        reg.Phi(row, 2) = fD[k];
+        reg.Z(row, 2) = zD[k];
       }
-      t.push_back(ft[k]);
-      ++rows;
+      reg.t(row) = f.ft[s][k];
     }
-    reg.segment_end.push_back(rows);
+    reg.segment_end.push_back(row);
     ++reg.segments;
   }
-  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  reg.Phi = Eigen::Map<const RowMajor>(phi.data(), rows, p);
-  reg.Z = Eigen::Map<const RowMajor>(z.data(), rows, p);
-  reg.t = Eigen::Map<const Eigen::VectorXd>(t.data(), rows);
   return reg;
 }
 
@@ -458,6 +503,9 @@ const char* VrftEstimatorName(VrftEstimator estimator) {
 
 void VrftOptions::Validate() const {
   std::ostringstream problem;
+  if (reference_kind != "auto" && reference_kind != "integrator" && reference_kind != "slow pole")
+    problem << "reference_kind = \"" << reference_kind
+            << "\" must be \"auto\", \"integrator\" or \"slow pole\"; ";
   if (!(reference_settling_fraction > 0.05 && reference_settling_fraction <= 1.0))
     problem << "reference_settling_fraction = " << reference_settling_fraction
             << " must lie in (0.05, 1]; ";
@@ -487,6 +535,98 @@ TransferFunction VrftAuxiliaryModel::InZ(double sample_time_s) const {
   g.denominator = Polynomial(a);
   g.sample_time_s = sample_time_s;
   return g;
+}
+
+namespace {
+
+// q-polynomials a / b as a function of z (both times z^n).
+TransferFunction InZ(const QPolynomial& a, const QPolynomial& b, double T) {
+  const std::size_t n = std::max(a.size(), b.size());
+  QPolynomial num = a, den = b;
+  num.resize(n, 0.0);
+  den.resize(n, 0.0);
+  TransferFunction tf;
+  tf.numerator = Polynomial(num);
+  tf.denominator = Polynomial(den);
+  tf.sample_time_s = T;
+  return tf;
+}
+
+// The settling samples of a reference's step and of its disturbance
+// response q sensitivity / denominator (within band of its peak), over
+// `horizon` samples (horizon + 1: not settled, or unstable).
+std::pair<std::size_t, std::size_t> ReferenceSettling(const VrftReference& r, double band,
+                                                      int horizon) {
+  const std::size_t never = static_cast<std::size_t>(horizon) + 1;
+  if (!(PoleRadius(r.denominator) < 1.0)) return {never, never};
+  const Signal unit(static_cast<std::size_t>(horizon), 1.0);
+  const Signal step = Filter(r.numerator, r.denominator, unit);
+  const Signal disturbance = Filter(Multiply(r.sensitivity, Delay(1)), r.denominator, unit);
+  double peak = 0;
+  for (double v : disturbance) peak = std::max(peak, std::abs(v));
+  return {SettledFrom(step, 1.0, band), SettledFrom(disturbance, 0.0, band * peak)};
+}
+
+}  // namespace
+
+TransferFunction VrftReference::InZ(double T) const { return gmaw::InZ(numerator, denominator, T); }
+
+VrftReference VrftIntegratorReference(double b0, int d) {
+  VrftReference r;
+  r.kind = "integrator";
+  r.b0 = b0;
+  r.numerator = Multiply({b0}, Delay(d + 1));
+  r.sensitivity = Difference(1);
+  r.denominator = ReferenceDenominator(b0, d);
+  return r;
+}
+
+VrftReference VrftSlowPoleReference(double p, double n0, double zero, int d) {
+  VrftReference r;
+  r.kind = "slow pole";
+  r.slow_pole = p;
+  r.n0 = n0;
+  r.zero = zero;
+  r.numerator = Multiply({n0, -n0 * zero}, Delay(d + 1));
+  r.sensitivity = Multiply(Difference(1), {1.0, -p});
+  r.denominator = r.sensitivity;
+  r.denominator.resize(std::max(r.denominator.size(), r.numerator.size()), 0.0);
+  for (std::size_t i = 0; i < r.numerator.size(); ++i) r.denominator[i] += r.numerator[i];
+  return r;
+}
+
+std::optional<VrftReference> VrftSlowPoleReferenceFor(double p, double settling_time_s,
+                                                      double band, double T, int d,
+                                                      double max_pole_radius) {
+  const int target = static_cast<int>(std::floor(settling_time_s / T + 1e-9));
+  const int horizon = std::max(4 * target, target + 200);
+  std::optional<VrftReference> best;
+  std::size_t best_worst = std::numeric_limits<std::size_t>::max();
+  std::optional<VrftReference> fastest;
+  constexpr int kZeros = 40, kGains = 160;
+  for (int iz = 0; iz <= kZeros; ++iz) {
+    // The PI's zero from 0 up to the pole itself (excluded: that cancels it).
+    const double zero = p * iz / (kZeros + 1.0);
+    for (int ig = 0; ig <= kGains; ++ig) {
+      const double n0 = std::pow(10.0, -4.0 + 4.3 * ig / kGains);
+      VrftReference r = VrftSlowPoleReference(p, n0, zero, d);
+      if (!(PoleRadius(r.denominator) <= max_pole_radius)) continue;
+      const auto [step, disturbance] = ReferenceSettling(r, band, horizon);
+      const std::size_t worst = std::max(step, disturbance);
+      if (worst < best_worst) {
+        best_worst = worst;
+        fastest = r;
+      }
+      if (worst <= static_cast<std::size_t>(target) && (!best || n0 < best->n0)) best = r;
+    }
+  }
+  if (!fastest) return std::nullopt;
+  VrftReference chosen = best ? *best : *fastest;
+  const auto [step, disturbance] = ReferenceSettling(chosen, band, horizon);
+  chosen.settling_time_s = step > static_cast<std::size_t>(horizon) ? kInfinity : step * T;
+  chosen.disturbance_settling_time_s =
+      disturbance > static_cast<std::size_t>(horizon) ? kInfinity : disturbance * T;
+  return chosen;
 }
 
 TransferFunction VrftReferenceModel(double b0, double sample_time_s, int d) {
@@ -604,74 +744,167 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
   if (data.u.empty())
     throw std::invalid_argument(std::string("no ") + PhaseName(phase) + " segment in the logs");
 
-  result.reference_b0 = std::isnan(options.reference_b0)
-                            ? VrftReferenceB0(options.reference_settling_fraction *
-                                                  phase_spec.settling_time_s,
-                                              phase_spec.settling_band, T, d)
-                            : options.reference_b0;
-  const double b0 = result.reference_b0;
-  result.reference_model = VrftReferenceModel(b0, T, d);
-  {
-    const int horizon = static_cast<int>(std::ceil(8 * phase_spec.settling_time_s / T)) + 200;
-    const int samples = ReferenceSettlingSamples(b0, d, phase_spec.settling_band, horizon);
-    result.reference_settling_time_s = samples > horizon ? kInfinity : samples * T;
-  }
-  const QPolynomial D = ReferenceDenominator(b0, d);
   const QPolynomial A_u = WhiteningFilter(data, options.input_whitening_order);
   result.auxiliary = AuxiliaryModel(data, options);
-  std::vector<Signal> dx;
-  for (const Signal& u : data.u) dx.push_back(Forced(result.auxiliary, u));
+  std::vector<Signal> x;
+  for (const Signal& u : data.u) x.push_back(Forced(result.auxiliary, u));
   const TransferFunction g_aux = result.auxiliary.InZ(T);
   const int horizon = std::max(static_cast<int>(std::ceil(8 * phase_spec.settling_time_s / T)), 400);
 
+  // The reference model (see VrftReference).
+  const double target_s = options.reference_settling_fraction * phase_spec.settling_time_s;
+  result.reference_b0 = std::isnan(options.reference_b0)
+                            ? VrftReferenceB0(target_s, phase_spec.settling_band, T, d)
+                            : options.reference_b0;
+  double slow_pole = 0;
+  for (const auto& pole : Polynomial(result.auxiliary.a).Roots()) {
+    const double settled_fraction = std::pow(std::abs(pole), phase_spec.settling_time_s / T);
+    if (std::abs(pole.imag()) <= 1e-9 && pole.real() > 0 && pole.real() < 1 &&
+        settled_fraction > phase_spec.settling_band)
+      slow_pole = std::max(slow_pole, pole.real());
+  }
+  // The ideal loop's disturbance response G_aux (1 - T_d), settled within
+  // the band of its peak.
+  const auto ideal_disturbance_s = [&](const VrftReference& r) {
+    const TransferFunction response = Series(g_aux, InZ(r.sensitivity, r.denominator, T));
+    for (const auto& pole : response.Poles())
+      if (!(std::abs(pole) < 1.0 + 1e-9) && std::abs(pole) > kAuxiliaryPoleRadiusMax) return kInfinity;
+    const Signal step = DiscreteStep(response, static_cast<int>(std::ceil(50e-3 / T)));
+    double peak = 0;
+    for (double v : step) peak = std::max(peak, std::abs(v));
+    const std::size_t settled = SettledFrom(step, 0.0, phase_spec.settling_band * peak);
+    return settled > step.size() ? kInfinity : settled * T;
+  };
+  VrftReference integrator = VrftIntegratorReference(result.reference_b0, d);
+  {
+    const int h = static_cast<int>(std::ceil(8 * phase_spec.settling_time_s / T)) + 200;
+    const auto [step, disturbance] = ReferenceSettling(integrator, phase_spec.settling_band, h);
+    integrator.settling_time_s = step > static_cast<std::size_t>(h) ? kInfinity : step * T;
+    integrator.disturbance_settling_time_s = ideal_disturbance_s(integrator);
+  }
+  const bool want_slow_pole = options.reference_kind == "slow pole";
+  if (want_slow_pole && !(slow_pole > 0))
+    throw std::invalid_argument(std::string(PhaseName(phase)) +
+                                ": the slow-pole reference was asked for, and the data's "
+                                "auxiliary model has no slow real pole");
+  // The references in the order they are tried (each made when its turn
+  // comes): the integrator's, then slow-pole references at 0.6, 0.75 and 1
+  // of the settling target, the after-switch response (an offset state,
+  // not only a step) needing the room.
+  std::vector<double> slow_pole_fractions;
+  double max_radius = 0.0;
+  if (slow_pole > 0 && options.reference_kind != "integrator") {
+    slow_pole_fractions = {0.6, 0.75, 1.0};
+    // Its poles must let the filters' transient die out within a third of
+    // the median segment, or too few rows are left.
+    std::vector<std::size_t> lengths;
+    for (const Signal& y : data.y) lengths.push_back(y.size());
+    std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
+    const double transient_max = lengths[lengths.size() / 2] / 3.0;
+    for (double rho = 0.5; rho < 0.9999; rho += 0.0005)
+      if (DecaySamples(rho, options.transient_tolerance) <= transient_max) max_radius = rho;
+  }
+  const std::size_t tries = (want_slow_pole ? 0 : 1) + slow_pole_fractions.size();
+  const auto reference_at = [&](std::size_t i) -> std::optional<VrftReference> {
+    if (!want_slow_pole && i == 0) return integrator;
+    const double fraction = slow_pole_fractions[i - (want_slow_pole ? 0 : 1)];
+    std::optional<VrftReference> found = VrftSlowPoleReferenceFor(
+        slow_pole, fraction * target_s, phase_spec.settling_band, T, d, std::sqrt(max_radius));
+    if (found) found->disturbance_settling_time_s = ideal_disturbance_s(*found);
+    return found;
+  };
   struct Candidate {
+    VrftReference reference;
     double a_d = 0;
     Regression reg;
     Eigen::VectorXd theta_iv, theta_ls;
     PidGains gains;
     Prediction prediction;
+    DisturbanceResponse disturbance;
   };
-  std::optional<Candidate> best;
   std::string last_problem = "no derivative pole gave valid gains";
-  for (double a_d : options.derivative_poles) {
-    Candidate c;
-    c.a_d = a_d;
-    c.reg = BuildRegression(data, dx, A_u, D, b0, d, a_d, options.transient_tolerance);
-    if (c.reg.t.size() < 10 * c.reg.Phi.cols()) {
-      last_problem = "the segments are shorter than the filters' transient (" +
-                     std::to_string(c.reg.transient_rows) + " samples)";
-      continue;
+  // The best controller for one reference model over the derivative poles.
+  const auto design_for = [&](const VrftReference& reference) {
+    const TransferFunction reference_tf = reference.InZ(T);
+    const ReferenceSignals filtered = FilterForReference(data, x, A_u, reference, d);
+    std::optional<Candidate> best;
+    for (double a_d : options.derivative_poles) {
+      Candidate c;
+      c.reference = reference;
+      c.a_d = a_d;
+      c.reg = BuildRegression(data, x, filtered, a_d, options.transient_tolerance);
+      if (c.reg.t.size() < 10 * c.reg.Phi.cols()) {
+        last_problem = "the segments are shorter than the filters' transient (" +
+                       std::to_string(c.reg.transient_rows) + " samples)";
+        continue;
+      }
+      try {
+        c.theta_ls = SolveScaled(c.reg.Phi, c.reg.Phi, c.reg.t);
+        c.theta_iv = SolveScaled(c.reg.Z, c.reg.Phi, c.reg.t);
+      } catch (const std::invalid_argument&) {
+        last_problem = "the regressors are singular";
+        continue;
+      }
+      const Eigen::VectorXd& theta =
+          options.estimator == VrftEstimator::kLeastSquares ? c.theta_ls : c.theta_iv;
+      const auto gains = VrftGains(theta, a_d, T);
+      if (!gains) {
+        last_problem = "theta = (" + std::to_string(theta(0)) + ", " + std::to_string(theta(1)) +
+                       (theta.size() > 2 ? ", " + std::to_string(theta(2)) : std::string()) +
+                       ") gives no valid PID";
+        continue;
+      }
+      c.gains = *gains;
+      const TransferFunction open_loop = Series(
+          Series(DiscretePidTransferFunction(c.gains, T), SampleDelay(d, T)), g_aux);
+      c.prediction =
+          Predict(ClosedLoop(open_loop), reference_tf, phase_spec.settling_band, horizon);
+      // A stable predicted loop before any unstable one; then a derivative
+      // must bring the loop 1 % nearer T_d than a simpler controller.
+      const bool better =
+          !best || (c.prediction.stable && !best->prediction.stable) ||
+          (c.prediction.stable == best->prediction.stable &&
+           c.prediction.model_reference_error < kDerivativeGain * best->prediction.model_reference_error);
+      if (better) best = std::move(c);
     }
-    try {
-      c.theta_ls = SolveScaled(c.reg.Phi, c.reg.Phi, c.reg.t);
-      c.theta_iv = SolveScaled(c.reg.Z, c.reg.Phi, c.reg.t);
-    } catch (const std::invalid_argument&) {
-      last_problem = "the regressors are singular";
-      continue;
-    }
-    const Eigen::VectorXd& theta =
-        options.estimator == VrftEstimator::kLeastSquares ? c.theta_ls : c.theta_iv;
-    const auto gains = VrftGains(theta, a_d, T);
-    if (!gains) {
-      last_problem = "theta = (" + std::to_string(theta(0)) + ", " + std::to_string(theta(1)) +
-                     (theta.size() > 2 ? ", " + std::to_string(theta(2)) : std::string()) +
-                     ") gives no valid PID";
-      continue;
-    }
-    c.gains = *gains;
-    const TransferFunction open_loop = Series(
-        Series(DiscretePidTransferFunction(c.gains, T), SampleDelay(d, T)), g_aux);
-    c.prediction = Predict(ClosedLoop(open_loop), result.reference_model,
-                           phase_spec.settling_band, horizon);
-    // A stable predicted loop before any unstable one; then a derivative
-    // must bring the loop 1 % nearer T_d than a simpler controller.
-    const bool better =
-        !best || (c.prediction.stable && !best->prediction.stable) ||
-        (c.prediction.stable == best->prediction.stable &&
-         c.prediction.model_reference_error < 0.99 * best->prediction.model_reference_error);
-    if (better) best = std::move(c);
+    if (best)
+      best->disturbance =
+          StepDisturbanceResponse(g_aux, best->gains, d, phase_spec.settling_band);
+    return best;
+  };
+  // Of the references, the first whose predicted loop settles in time
+  // after a step of the reference and after a step of E_W; else the first
+  // that settles after the reference's step; else the one that settles
+  // soonest.
+  std::optional<Candidate> best;
+  const auto rank = [&](const Candidate& c) {
+    if (!c.prediction.stable) return 3;
+    const bool step = c.prediction.settling_time_s <= phase_spec.settling_time_s;
+    const bool disturbance = c.disturbance.settling_time_s <= phase_spec.settling_time_s;
+    return step && disturbance ? 0 : step ? 1 : 2;
+  };
+  bool any_slow_pole = false;
+  for (std::size_t i = 0; i < tries; ++i) {
+    const std::optional<VrftReference> reference = reference_at(i);
+    if (!reference) continue;
+    any_slow_pole = any_slow_pole || reference->kind == "slow pole";
+    std::optional<Candidate> c = design_for(*reference);
+    if (!c) continue;
+    if (!best || rank(*c) < rank(*best) ||
+        (rank(*c) == 2 && rank(*best) == 2 &&
+         c->prediction.settling_time_s < best->prediction.settling_time_s))
+      best = std::move(c);
+    if (rank(*best) == 0) break;
   }
+  if (want_slow_pole && !any_slow_pole)
+    throw std::invalid_argument(std::string(PhaseName(phase)) +
+                                ": no slow-pole reference settles with its transient within "
+                                "these segments");
   if (!best) throw std::invalid_argument(std::string(PhaseName(phase)) + ": " + last_problem);
+  result.reference = best->reference;
+  result.reference_model = result.reference.InZ(T);
+  result.reference_settling_time_s = result.reference.settling_time_s;
+  const bool use_slow_pole = result.reference.kind == "slow pole";
 
   Candidate& c = *best;
   result.a_d = c.a_d;
@@ -694,16 +927,16 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
   result.predicted_stable = c.prediction.stable;
   result.predicted_model_reference_error = c.prediction.model_reference_error;
   result.predicted_settling_time_s = c.prediction.settling_time_s;
-  const DisturbanceResponse disturbance =
-      StepDisturbanceResponse(g_aux, result.gains, d, phase_spec.settling_band);
-  result.predicted_disturbance_peak_A = disturbance.peak_A;
-  result.predicted_disturbance_settling_s = disturbance.settling_time_s;
+  result.predicted_disturbance_peak_A = c.disturbance.peak_A;
+  result.predicted_disturbance_settling_s = c.disturbance.settling_time_s;
 
   std::ostringstream m;
   m << PhaseName(phase) << ": VRFT (" << VrftEstimatorName(options.estimator) << ") "
     << (c.a_d == 0 ? std::string("PI") : "PID with a_d = " + std::to_string(c.a_d))
     << " from " << result.segments << " segments, " << result.rows << " rows ("
-    << result.transient_rows_per_segment << " transient rows dropped per segment); T_d settles in "
+    << result.transient_rows_per_segment << " transient rows dropped per segment); T_d ("
+    << result.reference.kind
+    << (use_slow_pole ? " " + std::to_string(slow_pole) : std::string()) << ") settles in "
     << result.reference_settling_time_s * 1e6 << " us; predicted loop settles in "
     << result.predicted_settling_time_s * 1e6 << " us, model-reference error "
     << result.predicted_model_reference_error;

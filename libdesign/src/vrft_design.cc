@@ -138,10 +138,22 @@ VrftDesign DesignVrft(const VrftPhaseSegments& segments, const ControlSpec& spec
 Json VrftPhaseToJson(const VrftPhaseResult& r) {
   Json j;
   j["estimator"] = VrftEstimatorName(r.estimator);
-  j["reference_model"]["form"] = "b0 / (z^(d+1) - z^d + b0)";
-  j["reference_model"]["b0"] = r.reference_b0;
-  j["reference_model"]["d"] = r.computation_delay_samples;
-  j["reference_model"]["settling_time_s"] = Number(r.reference_settling_time_s);
+  auto& ref = j["reference_model"];
+  ref["kind"] = r.reference.kind;
+  if (r.reference.kind == "integrator") {
+    ref["form"] = "b0 q^(d+1) / (1 - q + b0 q^(d+1))";
+    ref["b0"] = r.reference.b0;
+  } else {
+    ref["form"] = "n0 (1 - z_c q) q^(d+1) / ((1 - q)(1 - p q) + n0 (1 - z_c q) q^(d+1))";
+    ref["p"] = r.reference.slow_pole;
+    ref["n0"] = r.reference.n0;
+    ref["z_c"] = r.reference.zero;
+  }
+  ref["d"] = r.computation_delay_samples;
+  ref["numerator_q"] = r.reference.numerator;
+  ref["denominator_q"] = r.reference.denominator;
+  ref["settling_time_s"] = Number(r.reference.settling_time_s);
+  ref["disturbance_settling_time_s"] = Number(r.reference.disturbance_settling_time_s);
   j["segments"] = r.segments;
   j["rows"] = r.rows;
   j["transient_rows_per_segment"] = r.transient_rows_per_segment;

@@ -59,6 +59,7 @@ TEST(VrftConsistency, NoiseFreeArcDataGiveTheIdealPiToOnePartInAMillion) {
   const VrftPhaseSegments segments = SegmentsOf({sim.log}, spec);
   VrftOptions options;
   options.derivative_poles = {0.0};
+  options.reference_kind = "integrator";
   options.transient_tolerance = 1e-10;
   const VrftPhaseResult r = DesignPhaseVrft(Phase::kArc, segments.arc, spec, options);
   const Eigen::Vector2d ideal = IdealArcPi(model, r.reference_b0, spec.sample_time_s());
@@ -101,6 +102,7 @@ TEST(VrftConsistency, NoisyArcLogsKeepTheInstrumentalKpAndShrinkTheLeastSquaresO
     const VrftPhaseSegments segments = SegmentsOf({sim.log}, spec);
     VrftOptions options;
     options.derivative_poles = {0.0};
+    options.reference_kind = "integrator";
     const VrftPhaseResult r = DesignPhaseVrft(Phase::kArc, segments.arc, spec, options);
     const Eigen::Vector2d ideal = IdealArcPi(model, r.reference_b0, spec.sample_time_s());
     const double ratio = r.theta_instrumental(0) / ideal(0);
@@ -112,6 +114,37 @@ TEST(VrftConsistency, NoisyArcLogsKeepTheInstrumentalKpAndShrinkTheLeastSquaresO
     sum += ratio;
   }
   EXPECT_NEAR(sum / kNoisySeeds, 1.0, kMeanTolerance);
+}
+
+// The arc's pole (0.994 at 100 kHz, 1.7 ms) would not die out within the
+// 500 us asked: the default reference keeps it out of the disturbance
+// response, and its ideal PI, Kp* = n0 z_c / b, b_i* = n0 (1 - z_c) / b,
+// is found from noise-free data. The tolerance is the auxiliary model's
+// pole, which T_d carries: from float32 samples it is off by about 1e-7,
+// which moves the ideal gains by some 1e-4.
+TEST(VrftConsistency, NoiseFreeArcDataGiveTheSlowPoleReferencesIdealPi) {
+  const CircuitModel model = testing::PaperModel();
+  const ControlSpec spec = testing::PaperSpec();
+  const ProcessSimulation sim = SimulateProcess(model, PrbsExperiment(3, 0.0));
+  const VrftPhaseSegments segments = SegmentsOf({sim.log}, spec);
+  VrftOptions options;
+  options.derivative_poles = {0.0};
+  options.transient_tolerance = 1e-10;
+  const VrftPhaseResult r = DesignPhaseVrft(Phase::kArc, segments.arc, spec, options);
+  ASSERT_EQ(r.reference.kind, "slow pole") << r.message;
+  const double T = spec.sample_time_s();
+  const double R = model.known.RL_ohm + model.arc.R_arc_ohm;
+  const double p = std::exp(-R * T / model.known.L_H);
+  const double b = (1 - p) / R;
+  EXPECT_NEAR(r.reference.slow_pole, p, 1e-6);
+  constexpr double kPoleCarried = 2e-3;
+  EXPECT_NEAR(r.theta_instrumental(0) / (r.reference.n0 * r.reference.zero / b), 1.0,
+              kPoleCarried);
+  EXPECT_NEAR(r.theta_instrumental(1) / (r.reference.n0 * (1 - r.reference.zero) / b), 1.0,
+              kPoleCarried);
+  // Its reference keeps the disturbance response within the settling time.
+  EXPECT_LE(r.reference.disturbance_settling_time_s, spec.arc.settling_time_s);
+  EXPECT_LE(r.predicted_disturbance_settling_s, spec.arc.settling_time_s) << r.message;
 }
 
 TEST(VrftReference, TheReferenceModelSettlesWithinItsTargetAndHasUnitGain) {

@@ -81,6 +81,48 @@
 
 namespace gmaw {
 
+// A reference model in q: T_d = numerator / denominator, and
+// 1 - T_d = sensitivity / denominator (sensitivity holds the factor
+// (1 - q): T_d(1) = 1). Two kinds:
+//   integrator:  numerator = b0 q^(d+1), sensitivity = 1 - q,
+//                denominator = 1 - q + b0 q^(d+1)
+//   slow pole:   numerator = n0 (1 - z_c q) q^(d+1),
+//                sensitivity = (1 - q)(1 - p q),
+//                denominator = sensitivity + numerator
+// The second keeps a slow plant pole p (one the spec's settling time would
+// not see die out) out of the disturbance response: 1 - T_d vanishes at
+// z = p, so E_W's disturbances reach the current through
+// P (1 - T_d) = b q (1 - q) / denominator, without p; for a first-order
+// plant b q / (1 - p q) its ideal controller is still a PI, with
+// Kp* = n0 z_c / b and b_i* = n0 (1 - z_c) / b, whose zero z_c does not
+// cancel p. p is the slowest real pole of the data's auxiliary model.
+struct VrftReference {
+  std::string kind = "integrator";  // "integrator" | "slow pole"
+  std::vector<double> numerator;
+  std::vector<double> sensitivity;
+  std::vector<double> denominator;
+  double b0 = 0;          // integrator
+  double slow_pole = 0;   // slow pole: p, n0, z_c
+  double n0 = 0;
+  double zero = 0;
+  double settling_time_s = 0;              // of its step
+  double disturbance_settling_time_s = 0;  // of q sensitivity / denominator
+  TransferFunction InZ(double sample_time_s) const;
+};
+
+VrftReference VrftIntegratorReference(double b0, int computation_delay_samples);
+VrftReference VrftSlowPoleReference(double p, double n0, double zero,
+                                    int computation_delay_samples);
+// The slow-pole reference with the least n0 (the least gain) whose step
+// and disturbance response both settle within settling_time_s (band: of
+// the step's final value, of the disturbance's peak) and whose poles lie
+// within max_pole_radius; the fastest if none settles; empty if no
+// candidate keeps its poles within the radius.
+std::optional<VrftReference> VrftSlowPoleReferenceFor(double p, double settling_time_s,
+                                                      double band, double sample_time_s,
+                                                      int computation_delay_samples,
+                                                      double max_pole_radius = 1.0);
+
 // One phase segment's samples at the control rate: E_W held over
 // [t_k, t_k+1) and the current sampled at t_k.
 struct VrftSegment {
@@ -99,6 +141,10 @@ struct VrftOptions {
   double reference_settling_fraction = 0.8;
   // b0 of T_d given instead (NaN: from the settling time).
   double reference_b0 = std::numeric_limits<double>::quiet_NaN();
+  // "auto": the slow-pole reference when the auxiliary model has a real
+  // pole p with p^(t_s / T) > band (it would not die out within the
+  // settling time), else the integrator; or either by name.
+  std::string reference_kind = "auto";
   // Derivative poles tried (0: the PI); the one whose predicted loop is
   // nearest T_d is taken.
   std::vector<double> derivative_poles = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5,
@@ -133,7 +179,8 @@ struct VrftPhaseResult {
   Phase phase = Phase::kShortCircuit;
   double sample_time_s = 0;
   int computation_delay_samples = 1;
-  double reference_b0 = 0;
+  double reference_b0 = 0;                 // the integrator reference's b0
+  VrftReference reference;
   TransferFunction reference_model;        // T_d in z
   double reference_settling_time_s = 0;    // of T_d's step
   int segments = 0;
