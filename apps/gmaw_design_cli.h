@@ -3,6 +3,7 @@
 //             [--robust | --nominal-only] [--allow-miss]
 // gmaw-design --model M.json --spec S.json --evaluate G.json [--json] [--report R.html]
 // gmaw-design --from-logs LOG... --spec S.json [--model M.json] -o D.json [--report R.html]
+// gmaw-design --from-logs LOG... --spec S.json --plan-experiment [--precision 0.01]
 //             [--estimator instrumental-variables|least-squares]
 //
 // Designs the switched PID (one per phase) by root locus, verifies it in
@@ -56,6 +57,14 @@ inline void AddDesignOptions(CLI::App& app, DesignToolOptions& options) {
                  "them, with no model (docs/vrft.md)")
       ->check(CLI::ExistingFile)
       ->excludes(evaluate);
+  app.add_flag("--plan-experiment", c.plan_experiment,
+               "with --from-logs: say what PRBS (amplitude, clock, length) would give Kp to "
+               "--precision, from the VRFT estimate's covariance on these logs; writes nothing")
+      ->excludes(evaluate)
+      ->excludes(output);
+  app.add_option("--precision", c.precision,
+                 "with --plan-experiment: the relative standard error asked of Kp (default 0.01)")
+      ->check(CLI::Range(1e-6, 0.999));
   app.add_option("--estimator", c.vrft.estimator,
                  "with --from-logs: instrumental-variables (default: consistent with the "
                  "current's noise) or least-squares (biased by it: a design whose Kp is off "

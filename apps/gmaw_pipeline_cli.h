@@ -10,6 +10,8 @@
 #include <limits>
 #include <string>
 
+#include <map>
+
 #include <CLI/CLI.hpp>
 
 #include "gmaw/pipeline/pipeline.h"
@@ -64,6 +66,14 @@ inline void AddPipelineOptions(CLI::App& app, PipelineCommandOptions& options) {
       "--robust", options.pipeline.robust,
       "design each phase's gains by their worst case over the spec's scenarios (gmaw-design "
       "--robust); by default only for a phase whose nominal gains fail a scenario");
+  app.add_option("--method", options.pipeline.vrft,
+                 "model (default): design on the identified model by root locus; vrft: tune the "
+                 "PIDs from the logs themselves by VRFT (the logs' E_W must be excited), judged "
+                 "on the identified model")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, bool>{{"model", false},
+                                                                      {"vrft", true}},
+                                          CLI::ignore_case))
+      ->excludes(robust);
   app.add_flag("--nominal-only", [&options](std::int64_t) { options.pipeline.robust_fallback = false; },
                "never take the robust design: a nominal design that misses stops the run")
       ->excludes(robust);

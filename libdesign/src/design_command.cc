@@ -37,6 +37,11 @@ void CheckDesignInputsAgainstMachine(const MachineDescription& machine,
 }
 
 void DesignCommandOptions::Validate() const {
+  if (plan_experiment) {
+    if (!from_logs())
+      throw InputError("gmaw-design: --plan-experiment needs --from-logs LOG... (the logs at hand)");
+    return;
+  }
   if (evaluating() == !output_path.empty()) {
     throw InputError(
         "gmaw-design: give either -o D.json (design) or --evaluate G.json "
@@ -61,77 +66,21 @@ std::string VrftMethod(const VrftOptions& options) {
   return std::string("vrft (") + VrftEstimatorName(options.estimator) + ")";
 }
 
-// The VRFT section of the report: the gains and what the data say of them,
-// beside the model-based design when there is one.
-void AddVrftSection(HtmlReport& report, const VrftDesign& vrft,
-                    const ControllerDesign* verified, const ControllerDesign* model_based) {
-  report.AddHeading("Data-driven design (VRFT)");
-  report.AddParagraph(
-      "Each phase's PID tuned by Virtual Reference Feedback Tuning from the open-loop logs, "
-      "with no model: the reference model T_d = b0 / (z^(d+1) - z^d + b0), the estimator " +
-      std::string(VrftEstimatorName(vrft.options.estimator)) +
-      " (docs/vrft.md). Predicted: the loop closed with the data's own auxiliary model.");
-  auto number = [](double v, double scale, int digits) {
-    if (!std::isfinite(v)) return std::string("never");
-    char text[64];
-    std::snprintf(text, sizeof text, "%.*g", digits, v * scale);
-    return std::string(text);
-  };
-  std::vector<std::vector<std::string>> rows;
-  for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
-    const VrftPhaseResult& r = vrft.phase(phase);
-    rows.push_back({PhaseName(phase), number(r.gains.Kp, 1, 4), number(r.gains.Ti_s, 1e6, 4),
-                    number(r.gains.Td_s, 1e6, 4), number(r.Kp_relative_error, 100, 2),
-                    number(r.b_i_relative_error, 100, 2), number(r.least_squares_Kp_bias, 100, 3),
-                    std::to_string(r.segments) + " / " + std::to_string(r.transient_rows_per_segment),
-                    number(r.reference_settling_time_s, 1e6, 4),
-                    number(r.predicted_settling_time_s, 1e6, 4),
-                    number(r.predicted_model_reference_error, 1, 3),
-                    number(r.predicted_disturbance_settling_s, 1e6, 4)});
-  }
-  report.AddTable({"phase", "Kp (V/A)", "Ti (us)", "Td (us)", "Kp s.e. (%)", "b_i s.e. (%)",
-                   "least-squares Kp bias (%)", "segments / transient rows dropped",
-                   "T_d settles (us)", "predicted settling (us)", "model-reference error",
-                   "1 V E_W step settles (us)"},
-                  rows);
-  if (verified == nullptr || model_based == nullptr) {
-    report.AddWarning(
-        "No model was given: these gains are judged from the data alone, not in the switched "
-        "closed loop; gmaw-codegen does not take them (give --model).");
-    return;
-  }
-  std::vector<std::vector<std::string>> side;
-  for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
-    for (const ControllerDesign* d : {verified, model_based}) {
-      const PhaseDesign& p = d->phase(phase);
-      const double T = d->spec.sample_time_s();
-      const DisturbanceResponse disturbance = StepDisturbanceResponse(
-          SampledPlantTransferFunction(d->model, phase, T), p.gains,
-          d->spec.computation_delay_samples, d->spec.phase(phase).settling_band);
-      std::string didt = "-";
-      if (d->closed_loop) {
-        const auto& results = d->closed_loop->results;
-        const double error = phase == Phase::kShortCircuit ? results.short_circuit.didt_error
-                                                             : results.arc.didt_error;
-        didt = number(error, 100, 3);
-      }
-      side.push_back({PhaseName(phase), d == verified ? "VRFT" : "model-based",
-                      number(p.gains.Kp, 1, 4), number(p.gains.Ti_s, 1e6, 4),
-                      number(p.gains.Td_s, 1e6, 4),
-                      number(p.discrete_loop.settling_time_from_response_s, 1e6, 4),
-                      number(p.discrete_loop.margins.peak_sensitivity, 1, 3), didt,
-                      number(disturbance.settling_time_s, 1e6, 4),
-                      p.meets_spec ? "yes" : "no"});
-    }
-  }
-  report.AddTable({"phase", "design", "Kp (V/A)", "Ti (us)", "Td (us)",
-                   "discrete settling (us)", "Ms", "switched-loop dI/dt error (%)",
-                   "1 V E_W step settles (us)", "meets spec"},
-                  side);
-}
-
 DesignCommandResult RunVrftDesignCommand(const DesignCommandOptions& options,
                                          std::ostream& out) {
+  if (options.plan_experiment) {
+    const ControlSpec spec = ReadControlSpec(options.spec_path);
+    std::vector<WeldLog> logs;
+    LogReadOptions read = options.log_read;
+    read.require_source_voltage = true;
+    for (const std::string& path : options.vrft_log_paths) logs.push_back(ReadWeldLog(path, read));
+    DesignCommandResult result;
+    result.vrft = DesignVrft(VrftSegmentsFromLogs(logs, spec), spec, options.vrft);
+    result.plan = PlanExperiment(logs, *result.vrft, options.precision);
+    result.design.meets_spec = true;
+    out << result.plan->message << "\n";
+    return result;
+  }
   std::vector<std::string> inputs = {options.spec_path};
   for (const std::string& log : options.vrft_log_paths) inputs.push_back(log);
   if (!options.model_path.empty()) inputs.push_back(options.model_path);
@@ -165,7 +114,7 @@ DesignCommandResult RunVrftDesignCommand(const DesignCommandOptions& options,
                                       options.model_path, spec, options.spec_path);
   }
   std::vector<WeldLog> logs;
-  LogReadOptions read;
+  LogReadOptions read = options.log_read;
   read.require_source_voltage = true;
   for (const std::string& path : options.vrft_log_paths) logs.push_back(ReadWeldLog(path, read));
   result.vrft = DesignVrft(VrftSegmentsFromLogs(logs, spec), spec, options.vrft);

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 
 #include "gmaw/design/loop_analysis.h"
+#include "gmaw/design/plant_transfer_function.h"
 #include "gmaw/design/root_locus.h"
 #include "gmaw/design/settling_region.h"
 #include "gmaw/design/time_response.h"
@@ -624,5 +626,76 @@ void WriteDesignReport(const std::string& path, const ControllerDesign& design,
                        const DesignSources& sources) {
   DesignReport(design, sources).Write(path);
 }
+
+// The VRFT section of the report: the gains and what the data say of them,
+// beside the model-based design when there is one.
+void AddVrftSection(HtmlReport& report, const VrftDesign& vrft,
+                    const ControllerDesign* verified, const ControllerDesign* model_based) {
+  report.AddHeading("Data-driven design (VRFT)");
+  report.AddParagraph(
+      "Each phase's PID tuned by Virtual Reference Feedback Tuning from the open-loop logs, "
+      "with no model: the reference model T_d = b0 / (z^(d+1) - z^d + b0), the estimator " +
+      std::string(VrftEstimatorName(vrft.options.estimator)) +
+      " (docs/vrft.md). Predicted: the loop closed with the data's own auxiliary model.");
+  auto number = [](double v, double scale, int digits) {
+    if (!std::isfinite(v)) return std::string("never");
+    char text[64];
+    std::snprintf(text, sizeof text, "%.*g", digits, v * scale);
+    return std::string(text);
+  };
+  std::vector<std::vector<std::string>> rows;
+  for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
+    const VrftPhaseResult& r = vrft.phase(phase);
+    rows.push_back({PhaseName(phase), number(r.gains.Kp, 1, 4), number(r.gains.Ti_s, 1e6, 4),
+                    number(r.gains.Td_s, 1e6, 4), number(r.Kp_relative_error, 100, 2),
+                    number(r.b_i_relative_error, 100, 2), number(r.least_squares_Kp_bias, 100, 3),
+                    std::to_string(r.segments) + " / " + std::to_string(r.transient_rows_per_segment),
+                    number(r.reference_settling_time_s, 1e6, 4),
+                    number(r.predicted_settling_time_s, 1e6, 4),
+                    number(r.predicted_model_reference_error, 1, 3),
+                    number(r.predicted_disturbance_settling_s, 1e6, 4)});
+  }
+  report.AddTable({"phase", "Kp (V/A)", "Ti (us)", "Td (us)", "Kp s.e. (%)", "b_i s.e. (%)",
+                   "least-squares Kp bias (%)", "segments / transient rows dropped",
+                   "T_d settles (us)", "predicted settling (us)", "model-reference error",
+                   "1 V E_W step settles (us)"},
+                  rows);
+  if (verified == nullptr) {
+    report.AddWarning(
+        "No model was given: these gains are judged from the data alone, not in the switched "
+        "closed loop; gmaw-codegen does not take them (give --model).");
+    return;
+  }
+  std::vector<std::vector<std::string>> side;
+  for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
+    for (const ControllerDesign* d : {verified, model_based}) {
+      if (d == nullptr) continue;
+      const PhaseDesign& p = d->phase(phase);
+      const double T = d->spec.sample_time_s();
+      const DisturbanceResponse disturbance = StepDisturbanceResponse(
+          SampledPlantTransferFunction(d->model, phase, T), p.gains,
+          d->spec.computation_delay_samples, d->spec.phase(phase).settling_band);
+      std::string didt = "-";
+      if (d->closed_loop) {
+        const auto& results = d->closed_loop->results;
+        const double error = phase == Phase::kShortCircuit ? results.short_circuit.didt_error
+                                                             : results.arc.didt_error;
+        didt = number(error, 100, 3);
+      }
+      side.push_back({PhaseName(phase), d == verified ? "VRFT" : "model-based",
+                      number(p.gains.Kp, 1, 4), number(p.gains.Ti_s, 1e6, 4),
+                      number(p.gains.Td_s, 1e6, 4),
+                      number(p.discrete_loop.settling_time_from_response_s, 1e6, 4),
+                      number(p.discrete_loop.margins.peak_sensitivity, 1, 3), didt,
+                      number(disturbance.settling_time_s, 1e6, 4),
+                      p.meets_spec ? "yes" : "no"});
+    }
+  }
+  report.AddTable({"phase", "design", "Kp (V/A)", "Ti (us)", "Td (us)",
+                   "discrete settling (us)", "Ms", "switched-loop dI/dt error (%)",
+                   "1 V E_W step settles (us)", "meets spec"},
+                  side);
+}
+
 
 }  // namespace gmaw

@@ -1,6 +1,8 @@
 #include "gmaw/design/vrft_design.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -133,6 +135,66 @@ VrftDesign DesignVrft(const VrftPhaseSegments& segments, const ControlSpec& spec
   design.meets_spec = meets;
   design.message = message.str();
   return design;
+}
+
+ExperimentPlan PlanExperiment(const std::vector<WeldLog>& logs, const VrftDesign& design,
+                              double precision) {
+  if (!(precision > 0 && precision < 1))
+    throw InputError("--precision " + std::to_string(precision) + ": must lie in (0, 1)");
+  ExperimentPlan plan;
+  plan.precision = precision;
+  double e_min = std::numeric_limits<double>::infinity(), e_max = -e_min, e_sum = 0;
+  std::size_t samples = 0;
+  std::size_t shortest_run = std::numeric_limits<std::size_t>::max();
+  for (const WeldLog& log : logs) {
+    if (log.size() < 2) continue;
+    plan.duration_s += log.time_s[log.size() - 1] - log.time_s[0];
+    plan.rate_Hz = log.rate_Hz;
+    std::size_t run = 1;
+    for (std::size_t k = 0; k < log.size(); ++k) {
+      const double e = log.e_w_V[k];
+      e_min = std::min(e_min, e);
+      e_max = std::max(e_max, e);
+      e_sum += e;
+      ++samples;
+      if (k == 0) continue;
+      if (e == log.e_w_V[k - 1]) {
+        ++run;
+      } else {
+        // A run that began at the log's start is not a whole bit.
+        if (run != k) shortest_run = std::min(shortest_run, run);
+        run = 1;
+      }
+    }
+  }
+  plan.amplitude_V = (e_max - e_min) / 2;
+  plan.operating_point_V = samples > 0 ? e_sum / static_cast<double>(samples) : 0;
+  plan.clock_samples =
+      shortest_run == std::numeric_limits<std::size_t>::max() ? 0 : static_cast<int>(shortest_run);
+  std::ostringstream m;
+  m << "the logs: " << plan.duration_s << " s, E_W = " << plan.operating_point_V << " V +/- "
+    << plan.amplitude_V << " V, a clock of " << plan.clock_samples << " samples at "
+    << plan.rate_Hz << " Hz";
+  for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
+    const VrftPhaseResult& r = design.phase(phase);
+    ExperimentPlanPhase& p = phase == Phase::kShortCircuit ? plan.short_circuit : plan.arc;
+    p.phase = phase;
+    p.Kp_relative_error = r.Kp_relative_error;
+    p.b_i_relative_error = r.b_i_relative_error;
+    const double ratio = r.Kp_relative_error / precision;
+    p.duration_needed_s = plan.duration_s * ratio * ratio;
+    p.amplitude_needed_V = plan.amplitude_V * ratio;
+    p.amplitude_feasible = p.amplitude_needed_V <= plan.operating_point_V;
+    p.b_i_relative_error_at_plan = r.b_i_relative_error / std::max(ratio, 1e-12);
+    m << "\n" << PhaseName(phase) << ": Kp to " << r.Kp_relative_error * 100
+      << " % (standard error), b_i to " << r.b_i_relative_error * 100 << " %; " << precision * 100
+      << " % on Kp needs " << p.duration_needed_s << " s of such logs at +/- " << plan.amplitude_V
+      << " V, or +/- " << p.amplitude_needed_V << " V over " << plan.duration_s << " s"
+      << (p.amplitude_feasible ? "" : " (more than E_0: not feasible)") << "; b_i would then be to "
+      << p.b_i_relative_error_at_plan * 100 << " %";
+  }
+  plan.message = m.str();
+  return plan;
 }
 
 Json VrftPhaseToJson(const VrftPhaseResult& r) {

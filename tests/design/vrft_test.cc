@@ -147,6 +147,27 @@ TEST(VrftConsistency, NoiseFreeArcDataGiveTheSlowPoleReferencesIdealPi) {
   EXPECT_LE(r.predicted_disturbance_settling_s, spec.arc.settling_time_s) << r.message;
 }
 
+// The covariance --plan-experiment scales: the arc's Kp standard error on
+// a log four times longer is about half (1 / sqrt(N)); the tolerance is
+// the standard error's own spread from one log to the next (some 20 % on
+// a 0.5 s log of some 40 arcs).
+TEST(VrftCovariance, FallsAsOneOverTheRootOfTheLogsLength) {
+  const CircuitModel model = testing::PaperModel();
+  const ControlSpec spec = testing::PaperSpec();
+  ProcessSimulationOptions shorter = PrbsExperiment(7, 3.0);
+  shorter.duration_s = 0.5;
+  const ProcessSimulationOptions longer = PrbsExperiment(7, 3.0);
+  VrftOptions options;
+  options.derivative_poles = {0.0};
+  const VrftPhaseResult a = DesignPhaseVrft(
+      Phase::kArc, SegmentsOf({SimulateProcess(model, shorter).log}, spec).arc, spec, options);
+  const VrftPhaseResult b = DesignPhaseVrft(
+      Phase::kArc, SegmentsOf({SimulateProcess(model, longer).log}, spec).arc, spec, options);
+  constexpr double kStandardErrorSpread = 0.3;
+  EXPECT_NEAR(a.Kp_relative_error / b.Kp_relative_error, 2.0, 2.0 * kStandardErrorSpread)
+      << a.Kp_relative_error << " " << b.Kp_relative_error;
+}
+
 TEST(VrftReference, TheReferenceModelSettlesWithinItsTargetAndHasUnitGain) {
   constexpr double T = 1e-5;
   for (int d : {0, 1, 2}) {

@@ -135,3 +135,120 @@ TEST_F(GmawDesignTool, AnswersHelpAndVersion) {
 
 }  // namespace
 }  // namespace gmaw
+
+namespace gmaw {
+namespace {
+
+// gmaw-design --from-logs on a PRBS log that gmaw-sim writes: 0.6 s at
+// 100 kHz, E_W = 21.1 V +/- 3 V with a 3-sample clock, 3 A of noise.
+class GmawDesignVrftTool : public testing::ScratchDirTest {
+ protected:
+  GmawDesignVrftTool() : ScratchDirTest("gmaw-design-vrft-tool") {}
+  int Run(const std::string& tool, const std::string& arguments) const {
+    return testing::RunShell("'" + testing::BinDir() + "/" + tool + "' " + arguments + " > '" +
+                             Path("stdout") + "' 2> '" + Path("stderr") + "'");
+  }
+  std::string Stdout() const { return ReadFile(Path("stdout")); }
+  std::string Stderr() const { return ReadFile(Path("stderr")); }
+  std::string PrbsLog(int seed, double duration_s) const {
+    const std::string path = Path("prbs" + std::to_string(seed) + ".csv");
+    EXPECT_EQ(Run("gmaw-sim", "--model '" + testing::kData +
+                                  "model-paper.json' --e-w-V 21.1 --excitation prbs "
+                                  "--amplitude-V 3 --band-high-Hz 14000 --rate-Hz 100000 "
+                                  "--current-noise-A 3 --duration-s " +
+                                  std::to_string(duration_s) + " --seed " + std::to_string(seed) +
+                                  " -o '" + path + "'"),
+              0)
+        << Stderr();
+    return path;
+  }
+  const std::string spec = "--spec '" + testing::kData + "spec-paper.json'";
+};
+
+TEST_F(GmawDesignVrftTool, WritesAVrftFileWithoutAModelThatCodegenRefuses) {
+  const std::string log = PrbsLog(1, 0.6);
+  ASSERT_EQ(Run("gmaw-design", "--from-logs '" + log + "' " + spec + " -o '" + Path("v.json") +
+                                   "' --allow-miss"),
+            0)
+      << Stderr();
+  const JsonDocument doc = JsonDocument::Load(Path("v.json"));
+  EXPECT_EQ(doc.json().at("schema"), "gmaw-vrft/1");
+  EXPECT_EQ(doc.json().at("method"), "vrft");
+  EXPECT_GT(doc.json().at("short_circuit").at("gains").at("Kp").get<double>(), 0);
+  EXPECT_EQ(doc.json().at("vrft").at("arc").at("estimator"), "instrumental-variables");
+  // Nothing verified these gains on a model of the machine.
+  EXPECT_EQ(Run("gmaw-codegen", "--design '" + Path("v.json") + "' --firmware '" +
+                                    Path("fw") + "'"),
+            2);
+}
+
+TEST_F(GmawDesignVrftTool, WithAModelWritesAVerifiedDesignThatSaysMethodVrftWithTheModelBasedBeside) {
+  const std::string log = PrbsLog(2, 0.6);
+  ASSERT_EQ(Run("gmaw-design", "--from-logs '" + log + "' " + spec + " --model '" +
+                                   testing::kData + "model-paper.json' --no-robustness -o '" +
+                                   Path("d.json") + "' --allow-miss --report '" +
+                                   Path("r.html") + "'"),
+            0)
+      << Stderr();
+  const JsonDocument doc = JsonDocument::Load(Path("d.json"));
+  EXPECT_EQ(doc.json().at("schema"), "gmaw-design/1");
+  EXPECT_EQ(doc.json().at("method"), "vrft");
+  EXPECT_EQ(doc.json().at("arc").at("method"), "vrft (instrumental-variables)");
+  EXPECT_TRUE(doc.json().at("vrft").at("model_based").contains("arc"));
+  const std::string report = ReadFile(Path("r.html"));
+  EXPECT_NE(report.find("Data-driven design (VRFT)"), std::string::npos);
+  EXPECT_NE(report.find("model-based"), std::string::npos);
+}
+
+TEST_F(GmawDesignVrftTool, RefusesTheLeastSquaresEstimateForItsBias) {
+  const std::string log = PrbsLog(3, 0.6);
+  EXPECT_EQ(Run("gmaw-design", "--from-logs '" + log + "' " + spec +
+                                   " --estimator least-squares -o '" + Path("ls.json") + "'"),
+            3);
+  EXPECT_NE(Stdout().find("least squares is biased"), std::string::npos) << Stdout();
+  EXPECT_FALSE(std::filesystem::exists(Path("ls.json")));
+}
+
+TEST_F(GmawDesignVrftTool, RefusesALogWithoutEwNamingIt) {
+  const std::string log = PrbsLog(4, 0.2);
+  std::string text = ReadFile(log);
+  // Drop the e_w_V column (the second: t_s,e_w_V,i_w_A,u_arc_V) from
+  // every line that is not a comment.
+  std::string out;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t end = text.find('\n', at);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(at, end - at);
+    if (!line.empty() && line[0] != '#') {
+      const std::size_t first = line.find(',');
+      const std::size_t second = line.find(',', first + 1);
+      if (first != std::string::npos && second != std::string::npos)
+        line.erase(first, second - first);
+    }
+    out += line + "\n";
+    at = end + 1;
+  }
+  ASSERT_NE(out.find("\nt_s,i_w_A,u_arc_V\n"), std::string::npos);
+  WriteFileAtomically(Path("no-ew.csv"), out);
+  // The columns the reader finds decide: a log without E_W is refused with
+  // its name, exit 2.
+  const int status = Run("gmaw-design", "--from-logs '" + Path("no-ew.csv") + "' " + spec +
+                                            " -o '" + Path("x.json") + "'");
+  EXPECT_EQ(status, 2) << Stderr();
+  EXPECT_NE(Stderr().find("no-ew.csv"), std::string::npos) << Stderr();
+  EXPECT_FALSE(std::filesystem::exists(Path("x.json")));
+}
+
+TEST_F(GmawDesignVrftTool, PlansTheExperimentFromTheCovariance) {
+  const std::string log = PrbsLog(5, 0.6);
+  ASSERT_EQ(Run("gmaw-design", "--from-logs '" + log + "' " + spec +
+                                   " --plan-experiment --precision 0.01"),
+            0)
+      << Stderr();
+  EXPECT_NE(Stdout().find("1 % on Kp needs"), std::string::npos) << Stdout();
+  EXPECT_NE(Stdout().find("a clock of 3 samples"), std::string::npos) << Stdout();
+}
+
+}  // namespace
+}  // namespace gmaw

@@ -297,8 +297,13 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
              design.output_path = staging.File("design.json");
              design.design.robust = options.robust;
              design.design.robust_fallback = options.robust_fallback;
+             if (options.vrft) {
+               design.vrft_log_paths = options.log_paths;
+               design.log_read = options.log_options;
+             }
              std::ostringstream out;
              DesignCommandResult result = RunDesignCommand(design, out);
+             run.vrft = result.vrft;
              run.design = std::move(result.design);
              run.design_sources = result.sources;
              run.design_sources.model_path = "model.json";

@@ -264,6 +264,7 @@ void WriteReport(const std::string& path, const PipelineRun& run) {
   if (run.design) {
     report.AddHeading("The controller design");
     report.Append(DesignReport(*run.design, run.design_sources));
+    if (run.vrft) AddVrftSection(report, *run.vrft, &*run.design, nullptr);
   }
   AddMetrics(report, run);
   AddFirmware(report, run);

@@ -10,6 +10,7 @@
 #include "gmaw/design/closed_loop_simulation.h"
 #include "gmaw/design/controller_design.h"
 #include "gmaw/design/design_file.h"
+#include "gmaw/design/vrft_design.h"
 #include "gmaw/ident/identification_run.h"
 #include "gmaw/log/weld_log.h"
 #include "gmaw/log/weld_metrics.h"
@@ -24,6 +25,7 @@ struct PipelineRun {
   std::vector<WeldMetrics> measured;
   IdentificationResult identification;
   std::optional<ControllerDesign> design;
+  std::optional<VrftDesign> vrft;  // --method vrft
   DesignSources design_sources;
   std::string machine_name;  // the machine the gain table was generated for
   std::string staged_firmware;

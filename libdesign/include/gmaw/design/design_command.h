@@ -53,6 +53,11 @@ struct DesignCommandOptions {
   // --from-logs: VRFT from these logs (the model, if given, verifies).
   std::vector<std::string> vrft_log_paths;
   VrftOptions vrft;
+  LogReadOptions log_read;  // how the logs are read (--columns, --units)
+  // --plan-experiment: print the PRBS that gives Kp to `precision`
+  // (vrft_design.h PlanExperiment) and write nothing.
+  bool plan_experiment = false;
+  double precision = 0.01;
 
   bool evaluating() const { return !evaluate_path.empty(); }
   bool from_logs() const { return !vrft_log_paths.empty(); }
@@ -65,6 +70,7 @@ struct DesignCommandOptions {
 struct DesignCommandResult {
   ControllerDesign design;
   std::optional<VrftDesign> vrft;  // --from-logs
+  std::optional<ExperimentPlan> plan;  // --plan-experiment
   DesignSources sources;
   bool outputs_written = false;  // false: a miss without allow_miss
 };

@@ -19,6 +19,7 @@
 #include "gmaw/design/design_file.h"
 #include "gmaw/design/pid_design.h"
 #include "gmaw/design/time_response.h"
+#include "gmaw/design/vrft_design.h"
 #include "gmaw/report/gnuplot_figure.h"
 #include "gmaw/report/html_report.h"
 
@@ -49,6 +50,12 @@ Figure BodeFigure(const ControllerDesign& design, Phase phase);
 // form and the firmware's discrete coefficients), settling against the
 // spec, margins. The pipeline's report opens with it too.
 void AddDesignSummary(HtmlReport& report, const ControllerDesign& design);
+
+// gmaw-design --from-logs: the VRFT gains and what the data say of them;
+// with `verified` (the VRFT gains judged on a model) their verification,
+// beside `model_based` (the model's own design) when given.
+void AddVrftSection(HtmlReport& report, const VrftDesign& vrft, const ControllerDesign* verified,
+                    const ControllerDesign* model_based);
 
 // The whole page: verdict, per-phase tables, every figure above.
 HtmlReport DesignReport(const ControllerDesign& design,

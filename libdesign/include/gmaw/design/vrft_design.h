@@ -74,6 +74,38 @@ struct VrftDesign {
 VrftDesign DesignVrft(const VrftPhaseSegments& segments, const ControlSpec& spec,
                       const VrftOptions& options = {});
 
+// gmaw-design --plan-experiment: the PRBS that determines Kp to a
+// relative standard error `precision`, from the VRFT estimate's
+// covariance on the logs at hand. The IV estimate's variance falls as
+// 1 / (A^2 N): with the logs' amplitude A (half E_W's range), clock and
+// total duration, a relative error s on Kp needs the duration times
+// (s / precision)^2 at the same amplitude, or the amplitude times
+// s / precision at the same duration (at most E_0: E_W cannot go below
+// zero). The clock is kept (the shortest run of a constant E_W, in
+// samples), and the b_i the same experiment would give is said too.
+struct ExperimentPlanPhase {
+  Phase phase = Phase::kShortCircuit;
+  double Kp_relative_error = 0;
+  double b_i_relative_error = 0;
+  double duration_needed_s = 0;     // at the logs' amplitude
+  double amplitude_needed_V = 0;    // over the logs' duration
+  bool amplitude_feasible = true;   // amplitude_needed_V <= E_0
+  double b_i_relative_error_at_plan = 0;  // with duration_needed_s
+};
+struct ExperimentPlan {
+  double precision = 0.01;
+  double duration_s = 0;      // of the logs, together
+  double amplitude_V = 0;     // half the range of E_W
+  double operating_point_V = 0;  // E_0: the mean of E_W
+  int clock_samples = 0;      // at the logs' rate
+  double rate_Hz = 0;
+  ExperimentPlanPhase short_circuit;
+  ExperimentPlanPhase arc;
+  std::string message;
+};
+ExperimentPlan PlanExperiment(const std::vector<WeldLog>& logs, const VrftDesign& design,
+                              double precision);
+
 nlohmann::ordered_json VrftPhaseToJson(const VrftPhaseResult& result);
 // design.json's "vrft" section: the options, the logs, each phase.
 nlohmann::ordered_json VrftDesignToJson(const VrftDesign& design);

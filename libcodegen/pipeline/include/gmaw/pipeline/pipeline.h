@@ -76,6 +76,10 @@ struct PipelineOptions {
   // converter's lag); --nominal-only never goes robust.
   bool robust = false;
   bool robust_fallback = true;
+  // --method vrft: the gains by VRFT from the logs themselves (they must be
+  // excited: a PRBS or multisine E_W), judged on the identified model as
+  // given gains are (gmaw-design --from-logs --model).
+  bool vrft = false;
   // Go on to codegen and firmware with a design that misses its spec.
   bool allow_miss = false;
   bool quiet = false;
