@@ -1,5 +1,13 @@
 #pragma once
 // gmaw-codegen --design D.json [--firmware DIR] [--machine MC.json] [--allow-miss] [--check]
+//              [--excitation prbs --e-w-V 21.1 --amplitude-V 3 --band-low-Hz 20
+//               --band-high-Hz 14000 --duration-s 2 --seed 1]
+//
+// --excitation prbs writes the excitation build's table: the firmware then
+// applies that PRBS open loop at the design's control rate, its controller
+// off and its trips armed (prbs_excitation.h), and its log is what
+// gmaw-design --from-logs reads; the options are gmaw-sim's, and give the
+// same E_W to the bit.
 //
 // Writes DIR/generated/gain_table.hpp from the design (DIR: the firmware
 // template of this source tree). Exit status: 0 written, unchanged or (with
@@ -35,6 +43,25 @@ inline void AddCodegenOptions(CLI::App& app, CodegenOptions& options) {
                "write the table even if the design misses its spec");
   app.add_flag("--check", options.check,
                "write nothing; exit 3 unless the header in the tree matches the design");
+  ExcitationRequest& x = options.excitation;
+  auto* kind = app.add_option("--excitation", options.excitation_kind,
+                              "prbs: the excitation build (open loop, the controller off) "
+                              "instead of the controller")
+                   ->check(CLI::IsMember({"prbs"}))
+                   ->group("Excitation build");
+  app.add_option("--e-w-V", x.options.e_w_V, "E_0, the operating point")
+      ->needs(kind)->group("Excitation build")->capture_default_str();
+  app.add_option("--amplitude-V", x.options.amplitude_V, "E_W = E_0 +/- this")
+      ->needs(kind)->group("Excitation build")->capture_default_str();
+  app.add_option("--band-low-Hz", x.options.band_low_Hz, "lowest excited frequency")
+      ->needs(kind)->group("Excitation build")->capture_default_str();
+  app.add_option("--band-high-Hz", x.options.band_high_Hz,
+                 "highest excited frequency (sets the clock)")
+      ->needs(kind)->group("Excitation build")->capture_default_str();
+  app.add_option("--duration-s", x.duration_s, "length of the experiment")
+      ->needs(kind)->group("Excitation build")->capture_default_str();
+  app.add_option("--seed", x.seed, "the register's initial state, as gmaw-sim --seed")
+      ->needs(kind)->group("Excitation build")->capture_default_str();
 }
 
 inline int CodegenExitStatus(const CodegenSummary& summary) {

@@ -40,7 +40,7 @@ ExternalProject_Add(gmaw_firmware
   BUILD_BYPRODUCTS
     ${GMAW_FW_BINARY_DIR}/gmaw_fw.elf ${GMAW_FW_BINARY_DIR}/gmaw_fw.bin
     ${GMAW_FW_BINARY_DIR}/gmaw_fw.hex ${GMAW_FW_BINARY_DIR}/gmaw_fw.size.txt
-    ${GMAW_FW_BINARY_DIR}/gmaw_fw_qemu_test.elf
+    ${GMAW_FW_BINARY_DIR}/gmaw_fw_qemu_test.elf ${GMAW_FW_BINARY_DIR}/gmaw_fw_qemu_prbs.elf
   USES_TERMINAL_BUILD ON)
 
 # The host build of the closed loop: the same sources, the same
@@ -62,10 +62,14 @@ if(GMAW_BUILD_TESTS)
   add_executable(firmware_qemu_test ${GMAW_FW_SOURCE_DIR}/test/qemu_proof_test.cc)
   target_include_directories(firmware_qemu_test PRIVATE
     ${GMAW_FW_SOURCE_DIR}/src ${GMAW_FW_SOURCE_DIR}/test ${GMAW_FW_SOURCE_DIR})
-  target_link_libraries(firmware_qemu_test PRIVATE gmaw::controller GTest::gtest_main)
+  # gmaw::codegen and gmaw::sim: the excitation proof checks the case
+  # against codegen's register and the simulator's sequence.
+  target_link_libraries(firmware_qemu_test PRIVATE gmaw::controller gmaw::codegen gmaw::sim
+    GTest::gtest_main)
   target_compile_definitions(firmware_qemu_test PRIVATE
     GMAW_QEMU="${GMAW_QEMU}"
     GMAW_FW_QEMU_IMAGE="${GMAW_FW_BINARY_DIR}/gmaw_fw_qemu_test.elf"
+    GMAW_FW_QEMU_PRBS_IMAGE="${GMAW_FW_BINARY_DIR}/gmaw_fw_qemu_prbs.elf"
     GMAW_FW_HOST_PROGRAM="$<TARGET_FILE:gmaw_fw_closed_loop_host>"
     GMAW_FW_SIZE_REPORT="${GMAW_FW_BINARY_DIR}/gmaw_fw.size.txt")
   gmaw_warnings(firmware_qemu_test)

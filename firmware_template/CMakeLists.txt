@@ -8,7 +8,7 @@
 #
 # (the host build does this itself, cmake/GmawFirmware.cmake). Outputs:
 # gmaw_fw.elf, .bin, .hex, .map and gmaw_fw.size.txt (flash and RAM use);
-# gmaw_fw_qemu_test.elf.
+# gmaw_fw_qemu_test.elf and gmaw_fw_qemu_prbs.elf.
 cmake_minimum_required(VERSION 3.25)
 project(gmaw_firmware VERSION 0.1.0 LANGUAGES CXX)
 
@@ -87,5 +87,9 @@ add_custom_command(TARGET gmaw_fw POST_BUILD
   VERBATIM)
 
 add_executable(gmaw_fw_qemu_test src/startup.cc test/qemu_main.cc test/control_step.cc)
+# The excitation build's proof image (test/prbs_case.hpp).
+add_executable(gmaw_fw_qemu_prbs src/startup.cc test/qemu_prbs_main.cc)
+gmaw_fw_image(gmaw_fw_qemu_prbs)
+target_include_directories(gmaw_fw_qemu_prbs PRIVATE test)
 gmaw_fw_image(gmaw_fw_qemu_test)
 target_include_directories(gmaw_fw_qemu_test PRIVATE test)

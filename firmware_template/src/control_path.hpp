@@ -21,6 +21,7 @@
 #include <cstdint>
 
 #include "board.hpp"
+#include "gmaw/controller/prbs_excitation.h"
 #include "gmaw/controller/switched_current_controller.h"
 
 namespace gmaw::fw {
@@ -38,6 +39,22 @@ class ControlPath {
     max_compare_ = static_cast<std::uint32_t>(
         duty_max * static_cast<float>(half_period_counts));
     tripped_ = false;
+    excitation_build_ = false;
+  }
+
+  // The excitation build (gain_table::kExcitationBuild): E_W from the PRBS
+  // open loop, the controller off, the board's overcurrent trip and the
+  // controller's trip current (when above 0) armed. Its log is the
+  // identification experiment gmaw-design --from-logs reads.
+  void InitExcitation(const controller::PrbsExcitationConfig& excitation,
+                      const controller::ControllerConfig& config, const BoardConfig& board,
+                      std::uint32_t half_period_counts, float duty_max) {
+    Init(config, board, half_period_counts, duty_max);
+    excitation_.Init(excitation);
+    excitation_trip_A_ = config.detector.trip_current_A > 0.0f
+                             ? config.detector.trip_current_A
+                             : board.overcurrent_trip_A;
+    excitation_build_ = true;
   }
 
   // Starts the controller in `phase` at the current i_w_A with E_W at
@@ -60,6 +77,7 @@ class ControlPath {
       tripped_ = true;
       return 0;
     }
+    if (excitation_build_) return ExcitationCompare(i_w_A);
     // E_W is within the controller's limits, at least E_min >= 0, so the
     // conversion below never sees a negative value.
     const float e_w_V = controller_.Step(i_w_A, u_arc_V);
@@ -69,16 +87,33 @@ class ControlPath {
       tripped_ = true;
       return 0;
     }
+    return ToCompare(e_w_V);
+  }
+
+  bool tripped() const { return tripped_; }
+  bool excitation_build() const { return excitation_build_; }
+  const controller::PrbsExcitation& excitation() const { return excitation_; }
+  const controller::SwitchedCurrentController& controller() const { return controller_; }
+
+ private:
+  // The excitation build's step: the trip, then the PRBS's E_W.
+  std::uint32_t ExcitationCompare(float i_w_A) {
+    if (i_w_A > excitation_trip_A_) {
+      tripped_ = true;
+      return 0;
+    }
+    return ToCompare(excitation_.Next_V());
+  }
+  std::uint32_t ToCompare(float e_w_V) const {
     const auto compare = static_cast<std::uint32_t>(e_w_V * compare_per_volt_ + 0.5f);
     return compare > max_compare_ ? max_compare_ : compare;
   }
 
-  bool tripped() const { return tripped_; }
-  const controller::SwitchedCurrentController& controller() const { return controller_; }
-
- private:
   BoardConfig board_;
   controller::SwitchedCurrentController controller_;
+  controller::PrbsExcitation excitation_;
+  float excitation_trip_A_ = 0.0f;
+  bool excitation_build_ = false;
   float compare_per_volt_ = 0.0f;
   std::uint32_t max_compare_ = 0;
   bool tripped_ = false;

@@ -54,8 +54,14 @@ extern "C" void gmaw_main() {
   Rcc().CSR = Rcc().CSR | rcc::kCsrRemoveFlags;
   if (watchdog_reset || !StartClocks168MHz()) EnterSafeState();
 
-  control_path.Init(gain_table::kControllerConfig, kBoard, PwmHalfPeriodCounts(kPwmRate_Hz),
-                    gain_table::kDutyMax);
+  if constexpr (gain_table::kExcitationBuild) {
+    // The identification experiment: the PRBS open loop, the controller off.
+    control_path.InitExcitation(gain_table::kExcitation, gain_table::kControllerConfig, kBoard,
+                                PwmHalfPeriodCounts(kPwmRate_Hz), gain_table::kDutyMax);
+  } else {
+    control_path.Init(gain_table::kControllerConfig, kBoard, PwmHalfPeriodCounts(kPwmRate_Hz),
+                      gain_table::kDutyMax);
+  }
   StartCurrentSensing();
   StartPwm(PwmHalfPeriodCounts(kPwmRate_Hz), gain_table::kPwmPeriodsPerControlStep);
   StartWatchdog();

@@ -24,6 +24,9 @@
 #include <gtest/gtest.h>
 
 #include "closed_loop.hpp"
+#include "gmaw/codegen/gain_table.h"
+#include "gmaw/sim/excitation.h"
+#include "prbs_case.hpp"
 #include "record_format.hpp"
 
 namespace gmaw::fw::test {
@@ -177,6 +180,82 @@ TEST_F(FirmwareOnEmulatedCortexM4F, TakesAtMost200InstructionsPerControlStep) {
   RecordProperty("instructions_per_step_worst_bound", std::to_string(worst));
   EXPECT_LE(worst, kMaxInstructionsPerStep);
   EXPECT_LE(mean, worst);
+}
+
+// The excitation build (prbs_case.hpp): its image on the emulated
+// Cortex-M4F against gmaw-sim's own PRBS and the host build of the same
+// control path.
+class ExcitationOnEmulatedCortexM4F : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    target_ = new ProgramOutput(RunProgram("timeout " + std::to_string(kEmulatorTimeout_s) +
+                                               " " GMAW_QEMU
+                                               " -M netduinoplus2 -nographic"
+                                               " -semihosting-config enable=on,target=native"
+                                               " -icount shift=0 -kernel " GMAW_FW_QEMU_PRBS_IMAGE,
+                                           "qemu_prbs"));
+  }
+  static void TearDownTestSuite() { delete target_; }
+  static ExcitationOptions CaseOptions() {
+    ExcitationOptions o;
+    o.kind = ExcitationKind::kPrbs;
+    o.e_w_V = kPrbsCaseE0_V;
+    o.amplitude_V = kPrbsCaseAmplitude_V;
+    o.band_low_Hz = kPrbsCaseBandLow_Hz;
+    o.band_high_Hz = kPrbsCaseBandHigh_Hz;
+    return o;
+  }
+  static ProgramOutput* target_;
+};
+
+ProgramOutput* ExcitationOnEmulatedCortexM4F::target_ = nullptr;
+
+TEST_F(ExcitationOnEmulatedCortexM4F, TheCaseIsWhatCodegenWritesForItsOptions) {
+  const controller::PrbsExcitationConfig made =
+      MakePrbsExcitationConfig(CaseOptions(), kPrbsCaseRate_Hz, kPrbsCaseSeed,
+                               kPrbsCaseDuration_s, 0.0, 100.0);
+  EXPECT_EQ(made.order, kPrbsCase.order);
+  EXPECT_EQ(made.taps, kPrbsCase.taps);
+  EXPECT_EQ(made.initial_state, kPrbsCase.initial_state);
+  EXPECT_EQ(made.bit_samples, kPrbsCase.bit_samples);
+  EXPECT_EQ(made.length_samples, kPrbsCase.length_samples);
+  EXPECT_EQ(made.e_w_high_V, kPrbsCase.e_w_high_V);
+  EXPECT_EQ(made.e_w_low_V, kPrbsCase.e_w_low_V);
+}
+
+TEST_F(ExcitationOnEmulatedCortexM4F, AppliesGmawSimsPrbsBitForBitAndTheControlPathsDuty) {
+  ASSERT_EQ(target_->exit_status, 0);
+  // The host's records: E_W from gmaw-sim's excitation (rounded to float
+  // once, as the firmware's levels are), CCR1 from the host build of the
+  // same control path.
+  Excitation simulated(CaseOptions(), kPrbsCaseRate_Hz, kPrbsCaseSeed);
+  std::vector<std::string> host;
+  std::vector<StepRecord> path_records;
+  const PrbsCaseOutcome outcome =
+      RunPrbsCase([&](const StepRecord& record) { path_records.push_back(record); });
+  for (std::uint32_t k = 0; k < kPrbsCasePeriods; ++k) {
+    StepRecord r = path_records[k];
+    r.e_w_V = k < kPrbsCase.length_samples ? static_cast<float>(simulated.Next_V()) : 0.0f;
+    char line[kRecordLineLength + 1];
+    *FormatRecord(line, r) = '\0';
+    std::string text(line);
+    text.pop_back();  // the newline
+    host.push_back(text);
+  }
+  ASSERT_EQ(target_->records.size(), host.size());
+  for (std::size_t k = 0; k < host.size(); ++k) {
+    ASSERT_EQ(target_->records[k], host[k])
+        << "first difference at control period " << k << " (sample, E_W bits, CCR1)";
+  }
+  // The duty takes the two levels' values during the experiment, and 0
+  // after it.
+  std::map<std::uint32_t, int> duties;
+  for (std::uint32_t k = 0; k < kPrbsCase.length_samples; ++k) ++duties[path_records[k].compare];
+  EXPECT_EQ(duties.size(), 2u);
+  EXPECT_EQ(path_records[kPrbsCasePeriods - 1].compare, 0u);
+  EXPECT_TRUE(outcome.tripped);
+  EXPECT_EQ(target_->values.at("prbs_tripped"), 1);
+  EXPECT_EQ(target_->values.at("prbs_compare_after_trip"), 0);
 }
 
 std::map<std::string, long> SizeReport() {

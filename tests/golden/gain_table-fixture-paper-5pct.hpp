@@ -29,6 +29,7 @@
 #include <cstdint>
 
 #include "gmaw/controller/controller_config.h"
+#include "gmaw/controller/prbs_excitation.h"
 
 namespace gmaw::fw::gain_table {
 
@@ -90,6 +91,23 @@ inline constexpr controller::ControllerConfig kControllerConfig = {
                  .max_short_circuit_samples = 2000u,
                  .trip_current_A = 0x1.9p+9f},
 };
+
+// The excitation build: off (the controller runs).
+inline constexpr bool kExcitationBuild = false;
+inline constexpr controller::PrbsExcitationConfig kExcitation = {
+    .order = 0u,
+    .taps = 0u,
+    .initial_state = 1u,
+    .bit_samples = 1u,
+    .length_samples = 0u,
+    .e_w_high_V = 0x0p+0f,
+    .e_w_low_V = 0x0p+0f,
+};
+static_assert(!kExcitationBuild ||
+                  (controller::PrbsExcitationConfigIsValid(kExcitation) &&
+                   kExcitation.e_w_low_V >= kControllerConfig.e_w_min_V &&
+                   kExcitation.e_w_high_V <= kControllerConfig.e_w_max_V),
+              "gain table: the excitation's register or levels are out of range");
 
 static_assert(controller::ControllerConfigIsValid(kControllerConfig),
               "gain table: a coefficient is not finite or out of its range, or the E_W limits are out of order");

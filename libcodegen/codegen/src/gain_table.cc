@@ -1,8 +1,10 @@
 #include "gmaw/codegen/gain_table.h"
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
+#include "gmaw/core/errors.h"
 #include "gmaw/core/json_file.h"
 #include "gmaw/design/control_spec.h"
 #include "gmaw/design/design_file.h"
@@ -173,7 +175,65 @@ TemplateValues GainTableValues(const GainTableSource& source, const MachineDescr
     values[std::string(name) + "_decimal"] = std::to_string(samples);
   }
   PutFloat(values, "detector_trip_current_A", c.detector.trip_current_A);
+  // The excitation build (prbs_excitation.h): off unless asked for.
+  const controller::PrbsExcitationConfig x =
+      source.excitation ? *source.excitation : controller::PrbsExcitationConfig{};
+  values["excitation_build"] = source.excitation ? "true" : "false";
+  for (const auto& [name, value] :
+       {std::pair{"prbs_order", x.order}, std::pair{"prbs_taps", x.taps},
+        std::pair{"prbs_initial_state", x.initial_state},
+        std::pair{"prbs_bit_samples", x.bit_samples},
+        std::pair{"prbs_length_samples", x.length_samples}}) {
+    values[name] = std::to_string(value) + "u";
+    values[std::string(name) + "_decimal"] = std::to_string(value);
+  }
+  PutFloat(values, "prbs_e_w_high_V", x.e_w_high_V);
+  PutFloat(values, "prbs_e_w_low_V", x.e_w_low_V);
+  values["excitation_description"] =
+      source.excitation
+          ? "open loop, the controller off: E_W = " + Decimal(x.e_w_low_V) + " or " +
+                Decimal(x.e_w_high_V) + " V by a PRBS of order " + std::to_string(x.order) +
+                ", " + std::to_string(x.bit_samples) + " control period(s) a bit, for " +
+                std::to_string(x.length_samples) + " periods, then 0 V; the trips armed"
+          : "off (the controller runs)";
   return values;
+}
+
+}  // namespace gmaw
+
+namespace gmaw {
+
+controller::PrbsExcitationConfig MakePrbsExcitationConfig(const ExcitationOptions& options,
+                                                          double control_rate_Hz,
+                                                          std::uint64_t seed, double duration_s,
+                                                          double e_w_min_V, double e_w_max_V) {
+  if (options.kind != ExcitationKind::kPrbs)
+    throw InputError("--excitation: only prbs is built into the firmware");
+  const double samples = std::floor(duration_s * control_rate_Hz + 0.5);
+  if (!(samples >= 1 && samples <= 4294967295.0))
+    throw InputError("--duration-s " + Decimal(duration_s) + ": must give from 1 to 2^32 - 1 "
+                     "control periods at " + Decimal(control_rate_Hz) + " Hz");
+  std::optional<Excitation> excitation;
+  try {
+    options.Validate();
+    excitation.emplace(options, control_rate_Hz, seed);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--excitation prbs: ") + e.what());
+  }
+  controller::PrbsExcitationConfig c;
+  c.order = static_cast<std::uint32_t>(excitation->prbs_order());
+  c.taps = excitation->prbs_taps();
+  c.initial_state = excitation->prbs_initial_state();
+  c.bit_samples = static_cast<std::uint32_t>(excitation->prbs_bit_samples());
+  c.length_samples = static_cast<std::uint32_t>(samples);
+  // E_0 + A b, b = +/-1, as the simulator computes it, rounded once.
+  c.e_w_high_V = static_cast<float>(options.e_w_V + options.amplitude_V * 1);
+  c.e_w_low_V = static_cast<float>(options.e_w_V + options.amplitude_V * -1);
+  if (!(c.e_w_low_V >= e_w_min_V && c.e_w_high_V <= e_w_max_V))
+    throw InputError("--excitation prbs: E_W from " + Decimal(c.e_w_low_V) + " to " +
+                     Decimal(c.e_w_high_V) + " V leaves the design's E_W limits [" +
+                     Decimal(e_w_min_V) + ", " + Decimal(e_w_max_V) + "] V");
+  return c;
 }
 
 }  // namespace gmaw

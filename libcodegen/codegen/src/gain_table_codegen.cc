@@ -117,7 +117,17 @@ CodegenSummary GenerateGainTable(const CodegenOptions& options) {
     summary.message = std::string(mixed.what()) + "; no gain table written";
     return summary;
   }
-  const GainTableSource source = ReadGainTableSource(options.design_path);
+  GainTableSource source = ReadGainTableSource(options.design_path);
+  if (options.excitation_build()) {
+    if (options.excitation_kind != "prbs")
+      throw InputError("--excitation " + options.excitation_kind +
+                       ": the firmware's excitation build runs a PRBS (--excitation prbs)");
+    ExcitationOptions prbs = options.excitation.options;
+    prbs.kind = ExcitationKind::kPrbs;
+    source.excitation = MakePrbsExcitationConfig(
+        prbs, source.controller.control_rate_Hz, options.excitation.seed,
+        options.excitation.duration_s, source.controller.e_w_min_V, source.controller.e_w_max_V);
+  }
   if (!source.controller_difference.empty()) {
     summary.status = CodegenStatus::kRefused;
     summary.message = options.design_path + ": " + source.controller_difference +

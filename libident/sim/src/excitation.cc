@@ -1,7 +1,6 @@
 #include "gmaw/sim/excitation.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -103,9 +102,11 @@ Excitation::Excitation(const ExcitationOptions& options, double sample_rate_Hz,
     while (prbs_order_ < 31 && std::ldexp(1.0, prbs_order_) - 1 < bits_needed) {
       ++prbs_order_;
     }
-    taps_ = MaximumLengthTaps(prbs_order_);
-    lfsr_ = static_cast<std::uint32_t>(Mix(seed)) & ((1u << prbs_order_) - 1);
-    if (lfsr_ == 0) lfsr_ = 1;
+    register_.taps = MaximumLengthTaps(prbs_order_);
+    register_.mask = (1u << prbs_order_) - 1;
+    register_.state = static_cast<std::uint32_t>(Mix(seed)) & register_.mask;
+    if (register_.state == 0) register_.state = 1;
+    prbs_initial_state_ = register_.state;
     return;
   }
   // Multisine.
@@ -139,11 +140,7 @@ double Excitation::MultisineAt(double t_s) const {
   return sum;
 }
 
-int Excitation::NextPrbsBit() {
-  const auto feedback = static_cast<std::uint32_t>(std::popcount(lfsr_ & taps_) & 1);
-  lfsr_ = ((lfsr_ << 1) | feedback) & ((1u << prbs_order_) - 1);
-  return feedback != 0 ? 1 : -1;
-}
+int Excitation::NextPrbsBit() { return register_.Step() != 0 ? 1 : -1; }
 
 double Excitation::Next_V() {
   const std::uint64_t k = k_++;

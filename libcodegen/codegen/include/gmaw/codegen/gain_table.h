@@ -29,6 +29,8 @@
 
 #include "gmaw/codegen/template_renderer.h"
 #include "gmaw/design/controller_config.h"
+#include "gmaw/controller/prbs_excitation.h"
+#include "gmaw/sim/excitation.h"
 #include "gmaw/model/machine.h"
 
 namespace gmaw {
@@ -47,7 +49,23 @@ struct GainTableSource {
   // otherwise the first differing key ("$.controller.short_circuit.Kp =
   // 42.5 where 4.25 is made ...").
   std::string controller_difference;
+  // The excitation build (gmaw-codegen --excitation prbs): the firmware
+  // applies this PRBS open loop, its controller off, instead of
+  // controlling (prbs_excitation.h). Empty: the controller runs.
+  std::optional<controller::PrbsExcitationConfig> excitation;
 };
+
+// The experiment gmaw-sim's "prbs" excitation runs with `options` at
+// `control_rate_Hz` from `seed`, over `duration_s`, as the firmware's
+// register and levels: the same bits and, rounded once from the same
+// doubles, the same E_W. Throws InputError for options the simulator
+// refuses (with the values), a duration of less than one sample or of more
+// than 2^32 samples, or levels outside [e_w_min_V, e_w_max_V] (the
+// controller's limits, which the duty limits enforce).
+controller::PrbsExcitationConfig MakePrbsExcitationConfig(const ExcitationOptions& options,
+                                                          double control_rate_Hz,
+                                                          std::uint64_t seed, double duration_s,
+                                                          double e_w_min_V, double e_w_max_V);
 
 // Reads the keys above from a gmaw-design/1 file. Throws InputError with
 // the file and JSON path of a missing or malformed key.

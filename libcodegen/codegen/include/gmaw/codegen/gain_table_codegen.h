@@ -14,6 +14,8 @@
 // are resolved (symbolic links followed) and must stay inside the
 // firmware tree, or nothing is read or written (InputError).
 
+#include <cstdint>
+#include <optional>
 #include <string>
 
 #include "gmaw/codegen/gain_table.h"
@@ -24,6 +26,13 @@ namespace gmaw {
 // empty for an installed gmaw (bin/ beside share/gmaw/firmware_template),
 // whose template is package data, never written: give a copy of it.
 std::string DefaultFirmwareDir();
+
+// --excitation prbs: the firmware's excitation build (gain_table.h).
+struct ExcitationRequest {
+  ExcitationOptions options;  // kind prbs; E_0, amplitude, band
+  std::uint64_t seed = 1;
+  double duration_s = 2.0;
+};
 
 struct CodegenOptions {
   std::string design_path;
@@ -40,6 +49,11 @@ struct CodegenOptions {
   // design's control rate. Named when the design has one, it must be
   // the same machine (InputError otherwise).
   std::string machine_path;
+  // --excitation prbs: the excitation build instead of the controller
+  // ("": the controller), with the experiment's options.
+  std::string excitation_kind;
+  ExcitationRequest excitation;
+  bool excitation_build() const { return !excitation_kind.empty(); }
 
   // False, with the reason in *error, unless design_path and firmware_dir
   // are set.

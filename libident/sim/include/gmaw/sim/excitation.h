@@ -30,6 +30,8 @@
 #include <string_view>
 #include <vector>
 
+#include "gmaw/controller/prbs_excitation.h"
+
 namespace gmaw {
 
 enum class ExcitationKind { kConstant, kPrbs, kMultisine };
@@ -76,6 +78,10 @@ class Excitation {
   // prbs).
   int prbs_order() const { return prbs_order_; }
   int prbs_bit_samples() const { return prbs_bit_samples_; }
+  // The register's taps and its state before the first bit (the
+  // firmware's excitation build starts from the same: prbs_excitation.h).
+  std::uint32_t prbs_taps() const { return register_.taps; }
+  std::uint32_t prbs_initial_state() const { return prbs_initial_state_; }
   // The multisine's harmonics m_j of band_low_Hz (empty unless multisine).
   const std::vector<int>& multisine_harmonics() const { return harmonics_; }
 
@@ -89,8 +95,8 @@ class Excitation {
   // PRBS
   int prbs_order_ = 0;
   int prbs_bit_samples_ = 0;
-  std::uint32_t lfsr_ = 0;
-  std::uint32_t taps_ = 0;
+  controller::PrbsRegister register_;  // the firmware's own register
+  std::uint32_t prbs_initial_state_ = 0;
   int bit_ = 1;
   // Multisine
   std::vector<int> harmonics_;
