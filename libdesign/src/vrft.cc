@@ -136,6 +136,16 @@ constexpr double kAuxiliaryPoleRadiusMax = 1.02;
 // T_d than the PI (or a smaller a_d): it costs noise gain and phase under
 // lags the data do not show.
 constexpr double kDerivativeGain = 0.8;
+// A pole whose real part is below minus this is no dynamics of the
+// sampled circuit (the zero-order hold of its slow RL and RC modes gives
+// poles near z = 1; one near z = -1 would ring at the Nyquist frequency)
+// but the noise fitted: a model with one is refused.
+constexpr double kAuxiliaryNegativePoleMax = 0.3;
+bool HasNegativePole(const std::vector<double>& a) {
+  for (const auto& root : Polynomial(a).Roots())
+    if (root.real() < -kAuxiliaryNegativePoleMax) return true;
+  return false;
+}
 // Between passes, the model's poles are kept within this radius.
 constexpr double kAuxiliaryStabilisedRadius = 0.9999;
 
@@ -222,6 +232,33 @@ Signal Forced(const VrftAuxiliaryModel& model, const Signal& u) {
   return Filter(model.b, model.a, u);
 }
 
+// The simulation error of an auxiliary model with each segment's initial
+// state and operating point fitted (the free responses of A and a
+// constant projected out): rms over every sample.
+double SimulationRms(const PhaseData& data, const VrftAuxiliaryModel& model) {
+  const std::size_t N = static_cast<std::size_t>(model.order);
+  double squared = 0;
+  std::size_t counted = 0;
+  for (std::size_t s = 0; s < data.y.size(); ++s) {
+    const Signal& y = data.y[s];
+    if (y.size() <= 2 * N + 2) continue;
+    const Signal x = Filter(model.b, model.a, data.u[s]);
+    Eigen::VectorXd r(static_cast<Eigen::Index>(y.size()));
+    for (std::size_t k = 0; k < y.size(); ++k) r(static_cast<Eigen::Index>(k)) = y[k] - x[k];
+    const std::vector<Signal> basis = FreeResponses(model.a, y.size());
+    Eigen::MatrixXd B(static_cast<Eigen::Index>(y.size()), static_cast<Eigen::Index>(N) + 1);
+    for (std::size_t k = 0; k < y.size(); ++k) {
+      for (std::size_t m = 0; m < N; ++m)
+        B(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(m)) = basis[m][k];
+      B(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(N)) = 1.0;
+    }
+    const Eigen::VectorXd c = B.colPivHouseholderQr().solve(r);
+    squared += (r - B * c).squaredNorm();
+    counted += y.size();
+  }
+  return counted > 0 ? std::sqrt(squared / static_cast<double>(counted)) : kInfinity;
+}
+
 // Refined instrumental variables for the ARX model A(q) i = B(q) E_W + c
 // of order n (delay one sample), in levels with a constant per segment
 // (the arc's E_ac, the short circuit's operating point) eliminated by
@@ -232,6 +269,7 @@ Signal Forced(const VrftAuxiliaryModel& model, const Signal& u) {
 std::optional<VrftAuxiliaryModel> FitAuxiliaryModel(const PhaseData& data, int n, int iterations) {
   VrftAuxiliaryModel model;
   model.order = n;
+  std::optional<VrftAuxiliaryModel> best;
   const std::size_t N = static_cast<std::size_t>(n);
   const std::size_t P = 2 * N;
   for (int pass = 0; pass <= iterations; ++pass) {
@@ -277,14 +315,14 @@ std::optional<VrftAuxiliaryModel> FitAuxiliaryModel(const PhaseData& data, int n
       rhs += S_zt - S_z * (S_t / n_rows);
       rows += y.size() - first;
     }
-    if (rows < 8 * P) return std::nullopt;
+    if (rows < 8 * P) return best;
     Eigen::VectorXd scale(PP);
     for (Eigen::Index j = 0; j < PP; ++j) {
       const double m = A.col(j).cwiseAbs().maxCoeff();
       scale(j) = m > 0 ? 1.0 / m : 1.0;
     }
     Eigen::FullPivLU<Eigen::MatrixXd> lu(A * scale.asDiagonal());
-    if (lu.rank() < PP) return std::nullopt;
+    if (lu.rank() < PP) return best;
     // Square instruments in every pass: the first pass's 2n delayed
     // inputs are as many as the parameters.
     const Eigen::VectorXd theta = scale.asDiagonal() * lu.solve(rhs);
@@ -299,36 +337,15 @@ std::optional<VrftAuxiliaryModel> FitAuxiliaryModel(const PhaseData& data, int n
     // plant's own lie near it: the arc's at 0.994 at 100 kHz) still makes
     // instruments over a segment of some hundred samples; a model far
     // outside does not.
-    if (pass < iterations) {
-      model.a = Stabilised(model.a, kAuxiliaryStabilisedRadius);
-    } else if (!(PoleRadius(model.a) < kAuxiliaryPoleRadiusMax)) {
-      return std::nullopt;
+    // Every pass's model is a candidate: the refinement can also drift
+    // away on short, noisy segments (a near-integrating short circuit).
+    if (PoleRadius(model.a) < kAuxiliaryPoleRadiusMax && !HasNegativePole(model.a)) {
+      model.simulation_rms_A = SimulationRms(data, model);
+      if (!best || model.simulation_rms_A < best->simulation_rms_A) best = model;
     }
+    if (pass < iterations) model.a = Stabilised(model.a, kAuxiliaryStabilisedRadius);
   }
-  // Judged by its simulation error with each segment's initial state and
-  // operating point fitted (the free responses of A and a constant
-  // projected out).
-  double squared = 0;
-  std::size_t counted = 0;
-  for (std::size_t s = 0; s < data.y.size(); ++s) {
-    const Signal& y = data.y[s];
-    if (y.size() <= 2 * N + 2) continue;
-    const Signal x = Filter(model.b, model.a, data.u[s]);
-    Eigen::VectorXd r(static_cast<Eigen::Index>(y.size()));
-    for (std::size_t k = 0; k < y.size(); ++k) r(static_cast<Eigen::Index>(k)) = y[k] - x[k];
-    const std::vector<Signal> basis = FreeResponses(model.a, y.size());
-    Eigen::MatrixXd B(static_cast<Eigen::Index>(y.size()), static_cast<Eigen::Index>(N) + 1);
-    for (std::size_t k = 0; k < y.size(); ++k) {
-      for (std::size_t m = 0; m < N; ++m)
-        B(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(m)) = basis[m][k];
-      B(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(N)) = 1.0;
-    }
-    const Eigen::VectorXd c = B.colPivHouseholderQr().solve(r);
-    squared += (r - B * c).squaredNorm();
-    counted += y.size();
-  }
-  model.simulation_rms_A = counted > 0 ? std::sqrt(squared / static_cast<double>(counted)) : kInfinity;
-  return model;
+  return best;
 }
 
 VrftAuxiliaryModel AuxiliaryModel(const PhaseData& data, const VrftOptions& options) {
@@ -702,8 +719,13 @@ DisturbanceResponse StepDisturbanceResponse(const TransferFunction& plant_z, con
   const double T = plant_z.sample_time_s;
   const TransferFunction controller =
       Series(DiscretePidTransferFunction(gains, T), SampleDelay(d, T));
-  const TransferFunction open_loop = Series(controller, plant_z);
-  const TransferFunction response = Series(plant_z, Sensitivity(open_loop));
+  // P / (1 + C P) = N_P D_C / (D_P D_C + N_P N_C), without the plant's
+  // poles left uncancelled in a product.
+  TransferFunction response;
+  response.numerator = plant_z.numerator * controller.denominator;
+  response.denominator =
+      plant_z.denominator * controller.denominator + plant_z.numerator * controller.numerator;
+  response.sample_time_s = T;
   for (const auto& pole : response.Poles())
     if (!(std::abs(pole) < 1.0)) return result;
   const int samples = static_cast<int>(std::ceil(50e-3 / T));
@@ -821,7 +843,16 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
     PidGains gains;
     Prediction prediction;
     DisturbanceResponse disturbance;
+    bool b_i_fixed = false;
   };
+  // The median phase's duration (for a b_i the data leave undetermined).
+  double median_phase_s = 0;
+  {
+    std::vector<std::size_t> lengths;
+    for (const Signal& y : data.y) lengths.push_back(y.size());
+    std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
+    median_phase_s = static_cast<double>(lengths[lengths.size() / 2]) * T;
+  }
   std::string last_problem = "no derivative pole gave valid gains";
   // The best controller for one reference model over the derivative poles.
   const auto design_for = [&](const VrftReference& reference) {
@@ -845,8 +876,34 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
         last_problem = "the regressors are singular";
         continue;
       }
-      const Eigen::VectorXd& theta =
+      Eigen::VectorXd& theta =
           options.estimator == VrftEstimator::kLeastSquares ? c.theta_ls : c.theta_iv;
+      // b_i that the data leave undetermined can come out <= 0 (the short
+      // circuit's ideal Ti, some 5 ms, is longer than its phases): it is
+      // then fixed at Ti = the median phase, the integral acting over one
+      // phase, and Kp (and b_d) estimated again with it.
+      if (theta(0) > 0 && !(theta(1) > 0)) {
+        const double b_i = theta(0) * T / median_phase_s;
+        const Eigen::MatrixXd& instruments =
+            options.estimator == VrftEstimator::kLeastSquares ? c.reg.Phi : c.reg.Z;
+        std::vector<Eigen::Index> free = {0};
+        if (theta.size() > 2) free.push_back(2);
+        Eigen::MatrixXd Phi_free(c.reg.Phi.rows(), static_cast<Eigen::Index>(free.size()));
+        Eigen::MatrixXd Z_free(c.reg.Phi.rows(), static_cast<Eigen::Index>(free.size()));
+        for (std::size_t j = 0; j < free.size(); ++j) {
+          Phi_free.col(static_cast<Eigen::Index>(j)) = c.reg.Phi.col(free[j]);
+          Z_free.col(static_cast<Eigen::Index>(j)) = instruments.col(free[j]);
+        }
+        try {
+          const Eigen::VectorXd reduced =
+              SolveScaled(Z_free, Phi_free, c.reg.t - b_i * c.reg.Phi.col(1));
+          theta(0) = reduced(0);
+          theta(1) = theta(0) > 0 ? theta(0) * T / median_phase_s : b_i;
+          if (theta.size() > 2) theta(2) = reduced(1);
+          c.b_i_fixed = true;
+        } catch (const std::invalid_argument&) {
+        }
+      }
       const auto gains = VrftGains(theta, a_d, T);
       if (!gains) {
         last_problem = "theta = (" + std::to_string(theta(0)) + ", " + std::to_string(theta(1)) +
@@ -923,7 +980,9 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
       c.reg, options.estimator == VrftEstimator::kLeastSquares ? c.reg.Phi : c.reg.Z, residual);
   result.Kp_relative_error = std::sqrt(result.covariance(0, 0)) / std::abs(result.theta(0));
   result.b_i_relative_error = std::sqrt(result.covariance(1, 1)) / std::abs(result.theta(1));
-  result.b_i_determined = result.b_i_relative_error <= options.determined_relative_error;
+  result.b_i_determined =
+      !c.b_i_fixed && result.b_i_relative_error <= options.determined_relative_error;
+  result.b_i_fixed = c.b_i_fixed;
   result.predicted_stable = c.prediction.stable;
   result.predicted_model_reference_error = c.prediction.model_reference_error;
   result.predicted_settling_time_s = c.prediction.settling_time_s;
@@ -940,7 +999,11 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
     << result.reference_settling_time_s * 1e6 << " us; predicted loop settles in "
     << result.predicted_settling_time_s * 1e6 << " us, model-reference error "
     << result.predicted_model_reference_error;
-  if (!result.b_i_determined)
+  if (c.b_i_fixed)
+    m << "; b_i is not determined by these logs (its estimate was not positive): fixed at "
+         "Ti = the median phase, "
+      << median_phase_s * 1e6 << " us";
+  else if (!result.b_i_determined)
     m << "; b_i is not well determined by these logs (relative standard error "
       << result.b_i_relative_error << ")";
   if (options.estimator == VrftEstimator::kLeastSquares &&

@@ -227,6 +227,7 @@ Json VrftPhaseToJson(const VrftPhaseResult& r) {
   j["Kp_relative_standard_error"] = Number(r.Kp_relative_error);
   j["b_i_relative_standard_error"] = Number(r.b_i_relative_error);
   j["b_i_determined"] = r.b_i_determined;
+  j["b_i_fixed"] = r.b_i_fixed;
   j["vrft_cost"] = Number(r.vrft_cost);
   j["auxiliary_model"]["order"] = r.auxiliary.order;
   j["auxiliary_model"]["a"] = r.auxiliary.a;

@@ -199,6 +199,9 @@ struct VrftPhaseResult {
   double Kp_relative_error = 0;  // standard error / value
   double b_i_relative_error = 0;
   bool b_i_determined = true;
+  // b_i came out <= 0 and was fixed at Ti = the median phase's duration,
+  // Kp (and b_d) estimated again with it.
+  bool b_i_fixed = false;
   double vrft_cost = 0;          // J_VR / rows
   VrftAuxiliaryModel auxiliary;
   // From the data alone (G_aux closes the loop):
