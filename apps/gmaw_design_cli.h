@@ -65,6 +65,11 @@ inline void AddDesignOptions(CLI::App& app, DesignToolOptions& options) {
   app.add_option("--precision", c.precision,
                  "with --plan-experiment: the relative standard error asked of Kp (default 0.01)")
       ->check(CLI::Range(1e-6, 0.999));
+  app.add_option("--vrft-max-delay", c.vrft.max_auxiliary_delay,
+                 "with --from-logs: the longest E_W -> current delay, in samples, the data's "
+                 "auxiliary model may find and the reference model then carries (default 1: "
+                 "the zero-order hold; more for a converter or sensor lag)")
+      ->check(CLI::Range(1, 8));
   app.add_option("--estimator", c.vrft.estimator,
                  "with --from-logs: instrumental-variables (default: consistent with the "
                  "current's noise) or least-squares (biased by it: a design whose Kp is off "

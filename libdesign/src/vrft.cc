@@ -146,6 +146,9 @@ bool HasNegativePole(const std::vector<double>& a) {
     if (root.real() < -kAuxiliaryNegativePoleMax) return true;
   return false;
 }
+// A model with a longer E_W delay is taken when its simulation error is
+// below this fraction of the best shorter one's.
+constexpr double kAuxiliaryDelayGain = 0.95;
 // Between passes, the model's poles are kept within this radius.
 constexpr double kAuxiliaryStabilisedRadius = 0.9999;
 
@@ -266,14 +269,17 @@ double SimulationRms(const PhaseData& data, const VrftAuxiliaryModel& model) {
 // inputs) first, then instruments from the model's own forced response.
 // In levels the current's variation from the excitation stands as high
 // as its noise; differenced, 17 dB under it.
-std::optional<VrftAuxiliaryModel> FitAuxiliaryModel(const PhaseData& data, int n, int iterations) {
+std::optional<VrftAuxiliaryModel> FitAuxiliaryModel(const PhaseData& data, int n, int delay,
+                                                     int iterations) {
   VrftAuxiliaryModel model;
   model.order = n;
+  model.delay_samples = delay;
   std::optional<VrftAuxiliaryModel> best;
   const std::size_t N = static_cast<std::size_t>(n);
+  const std::size_t K = static_cast<std::size_t>(delay);  // E_W's first lag
   const std::size_t P = 2 * N;
   for (int pass = 0; pass <= iterations; ++pass) {
-    const std::size_t first = pass == 0 ? 2 * N : N;
+    const std::size_t first = std::max(N, K - 1 + (pass == 0 ? 2 * N : N));
     // The normal equations of the instruments, accumulated segment by
     // segment with each segment's mean taken out:
     //   sum (z - z_bar)(phi - phi_bar)^T = sum z phi^T - n z_bar phi_bar^T.
@@ -294,14 +300,15 @@ std::optional<VrftAuxiliaryModel> FitAuxiliaryModel(const PhaseData& data, int n
       for (std::size_t k = first; k < y.size(); ++k) {
         for (std::size_t i = 1; i <= N; ++i) {
           phi(static_cast<Eigen::Index>(i - 1)) = -y[k - i];
-          phi(static_cast<Eigen::Index>(N + i - 1)) = u[k - i];
+          phi(static_cast<Eigen::Index>(N + i - 1)) = u[k - K - i + 1];
         }
         if (pass == 0) {
-          for (std::size_t i = 1; i <= 2 * N; ++i) z(static_cast<Eigen::Index>(i - 1)) = u[k - i];
+          for (std::size_t i = 1; i <= 2 * N; ++i)
+            z(static_cast<Eigen::Index>(i - 1)) = u[k - K - i + 1];
         } else {
           for (std::size_t i = 1; i <= N; ++i) {
             z(static_cast<Eigen::Index>(i - 1)) = -x[k - i];
-            z(static_cast<Eigen::Index>(N + i - 1)) = u[k - i];
+            z(static_cast<Eigen::Index>(N + i - 1)) = u[k - K - i + 1];
           }
         }
         S_zphi.noalias() += z * phi.transpose();
@@ -327,11 +334,11 @@ std::optional<VrftAuxiliaryModel> FitAuxiliaryModel(const PhaseData& data, int n
     // inputs are as many as the parameters.
     const Eigen::VectorXd theta = scale.asDiagonal() * lu.solve(rhs);
     model.a.assign(N + 1, 0.0);
-    model.b.assign(N + 1, 0.0);
+    model.b.assign(N + K, 0.0);
     model.a[0] = 1.0;
     for (std::size_t i = 0; i < N; ++i) {
       model.a[i + 1] = theta(static_cast<Eigen::Index>(i));
-      model.b[i + 1] = theta(static_cast<Eigen::Index>(N + i));
+      model.b[K + i] = theta(static_cast<Eigen::Index>(N + i));
     }
     // A pole the noise has pushed a little past the unit circle (the
     // plant's own lie near it: the arc's at 0.994 at 100 kHz) still makes
@@ -350,11 +357,19 @@ std::optional<VrftAuxiliaryModel> FitAuxiliaryModel(const PhaseData& data, int n
 
 VrftAuxiliaryModel AuxiliaryModel(const PhaseData& data, const VrftOptions& options) {
   std::optional<VrftAuxiliaryModel> best;
-  for (int n = 1; n <= options.max_auxiliary_order; ++n) {
-    auto model = FitAuxiliaryModel(data, n, options.auxiliary_iterations);
-    if (!model) continue;
-    // A higher order must lower the simulation error by 1 %.
-    if (!best || model->simulation_rms_A < 0.99 * best->simulation_rms_A) best = std::move(model);
+  // Orders and E_W's delay (the plant's relative degree: one sample of
+  // the zero-order hold, more with a converter or sensor lag) in order of
+  // complexity; each step up must lower the simulation error by 1 %.
+  // A longer delay must lower it by kAuxiliaryDelayGain: the noise alone
+  // makes a spurious delay fit a little better.
+  for (int delay = 1; delay <= options.max_auxiliary_delay; ++delay) {
+    for (int n = 1; n <= options.max_auxiliary_order; ++n) {
+      auto model = FitAuxiliaryModel(data, n, delay, options.auxiliary_iterations);
+      if (!model) continue;
+      const double gain =
+          best && model->delay_samples > best->delay_samples ? kAuxiliaryDelayGain : 0.99;
+      if (!best || model->simulation_rms_A < gain * best->simulation_rms_A) best = std::move(model);
+    }
   }
   if (!best)
     throw std::invalid_argument(
@@ -535,6 +550,8 @@ void VrftOptions::Validate() const {
     problem << "transient_tolerance = " << transient_tolerance << " must lie in (0, 0.1); ";
   if (input_whitening_order < 0 || input_whitening_order > 16)
     problem << "input_whitening_order = " << input_whitening_order << " must lie in [0, 16]; ";
+  if (max_auxiliary_delay < 1 || max_auxiliary_delay > 8)
+    problem << "max_auxiliary_delay = " << max_auxiliary_delay << " must lie in [1, 8]; ";
   if (max_auxiliary_order < 1 || max_auxiliary_order > 6)
     problem << "max_auxiliary_order = " << max_auxiliary_order << " must lie in [1, 6]; ";
   if (auxiliary_iterations < 0 || auxiliary_iterations > 20)
@@ -546,10 +563,17 @@ void VrftOptions::Validate() const {
 }
 
 TransferFunction VrftAuxiliaryModel::InZ(double sample_time_s) const {
+  // B(q) / A(q), both times z^m, m their longer degree (b[0] = 0: the
+  // leading zeros of the numerator drop out).
+  const std::size_t m = std::max(a.size(), b.size());
+  std::vector<double> num = b, den = a;
+  num.resize(m, 0.0);
+  den.resize(m, 0.0);
+  std::size_t lead = 0;
+  while (lead + 1 < num.size() && num[lead] == 0.0) ++lead;
   TransferFunction g;
-  // B(q)/A(q) with b[0] = 0: (b_1 z^(n-1) + ... + b_n) / (z^n + a_1 z^(n-1) + ... + a_n).
-  g.numerator = Polynomial(std::vector<double>(b.begin() + 1, b.end()));
-  g.denominator = Polynomial(a);
+  g.numerator = Polynomial(std::vector<double>(num.begin() + static_cast<std::ptrdiff_t>(lead), num.end()));
+  g.denominator = Polynomial(den);
   g.sample_time_s = sample_time_s;
   return g;
 }
@@ -773,10 +797,13 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
   const TransferFunction g_aux = result.auxiliary.InZ(T);
   const int horizon = std::max(static_cast<int>(std::ceil(8 * phase_spec.settling_time_s / T)), 400);
 
-  // The reference model (see VrftReference).
+  // The reference model (see VrftReference), with the loop's delays: the
+  // computation's d and the plant's relative degree as the data show it
+  // (the auxiliary model's E_W delay), d_ref + 1 = d + delay in all.
+  const int d_ref = d + result.auxiliary.delay_samples - 1;
   const double target_s = options.reference_settling_fraction * phase_spec.settling_time_s;
   result.reference_b0 = std::isnan(options.reference_b0)
-                            ? VrftReferenceB0(target_s, phase_spec.settling_band, T, d)
+                            ? VrftReferenceB0(target_s, phase_spec.settling_band, T, d_ref)
                             : options.reference_b0;
   double slow_pole = 0;
   for (const auto& pole : Polynomial(result.auxiliary.a).Roots()) {
@@ -797,7 +824,7 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
     const std::size_t settled = SettledFrom(step, 0.0, phase_spec.settling_band * peak);
     return settled > step.size() ? kInfinity : settled * T;
   };
-  VrftReference integrator = VrftIntegratorReference(result.reference_b0, d);
+  VrftReference integrator = VrftIntegratorReference(result.reference_b0, d_ref);
   {
     const int h = static_cast<int>(std::ceil(8 * phase_spec.settling_time_s / T)) + 200;
     const auto [step, disturbance] = ReferenceSettling(integrator, phase_spec.settling_band, h);
@@ -831,7 +858,7 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
     if (!want_slow_pole && i == 0) return integrator;
     const double fraction = slow_pole_fractions[i - (want_slow_pole ? 0 : 1)];
     std::optional<VrftReference> found = VrftSlowPoleReferenceFor(
-        slow_pole, fraction * target_s, phase_spec.settling_band, T, d, std::sqrt(max_radius));
+        slow_pole, fraction * target_s, phase_spec.settling_band, T, d_ref, std::sqrt(max_radius));
     if (found) found->disturbance_settling_time_s = ideal_disturbance_s(*found);
     return found;
   };

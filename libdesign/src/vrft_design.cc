@@ -212,6 +212,7 @@ Json VrftPhaseToJson(const VrftPhaseResult& r) {
     ref["z_c"] = r.reference.zero;
   }
   ref["d"] = r.computation_delay_samples;
+  ref["loop_delay_samples"] = r.computation_delay_samples + r.auxiliary.delay_samples;
   ref["numerator_q"] = r.reference.numerator;
   ref["denominator_q"] = r.reference.denominator;
   ref["settling_time_s"] = Number(r.reference.settling_time_s);
@@ -230,6 +231,7 @@ Json VrftPhaseToJson(const VrftPhaseResult& r) {
   j["b_i_fixed"] = r.b_i_fixed;
   j["vrft_cost"] = Number(r.vrft_cost);
   j["auxiliary_model"]["order"] = r.auxiliary.order;
+  j["auxiliary_model"]["delay_samples"] = r.auxiliary.delay_samples;
   j["auxiliary_model"]["a"] = r.auxiliary.a;
   j["auxiliary_model"]["b"] = r.auxiliary.b;
   j["auxiliary_model"]["simulation_rms_A"] = Number(r.auxiliary.simulation_rms_A);

@@ -154,6 +154,12 @@ struct VrftOptions {
   double transient_tolerance = 1e-4;
   int input_whitening_order = 4;  // A_u's order (0: no whitening)
   int max_auxiliary_order = 3;    // G_aux's order: 1 to this
+  // E_W's delay in G_aux, 1 to this many samples (the plant's relative
+  // degree; T_d carries it). 1, the zero-order hold's sample, unless a
+  // converter or sensor lag adds more (--vrft-max-delay): on the
+  // equivalent circuit's logs the noise makes a longer delay fit better
+  // now and then, and T_d then asks for less than the loop can do.
+  int max_auxiliary_delay = 1;
   int auxiliary_iterations = 3;   // refined IV passes
   // A gain whose relative standard error exceeds this is "not well
   // determined by these logs".
@@ -169,8 +175,9 @@ struct VrftOptions {
 // The auxiliary model G_aux(q) = B(q) / A(q) of E_W -> i (A i = B E_W + c).
 struct VrftAuxiliaryModel {
   int order = 0;
+  int delay_samples = 1;  // E_W's first lag in B: the plant's relative degree
   std::vector<double> a;  // A = 1 + a_1 q + ... (a[0] = 1)
-  std::vector<double> b;  // B = b_1 q + ... (b[0] = 0)
+  std::vector<double> b;  // B = b_k q^k + ... (b[0..k-1] = 0, k = delay_samples)
   double simulation_rms_A = 0;  // simulation error over the rows it was judged on
   TransferFunction InZ(double sample_time_s) const;
 };
