@@ -344,9 +344,35 @@ ControlSpec ReadControlSpec(const JsonNode& root) {
                        "peak_sensitivity_max", "settling_time_factor_max",
                        "ramp_rate_error_max"});
   }
+  if (const auto vrft = root.Find("vrft")) {
+    VrftSpec v;
+    if (const auto r = vrft->Find("reference")) {
+      v.reference = r->String();
+      if (v.reference != "auto" && v.reference != "integrator" && v.reference != "slow pole")
+        r->Fail("\"" + v.reference +
+                "\" is no reference model: \"auto\", \"integrator\" or \"slow pole\"");
+    }
+    if (const auto f = vrft->Find("settling_fraction")) {
+      v.settling_fraction = f->PositiveNumber();
+      NumberInRange(*f, 0.05, 1.0, "");
+    }
+    if (const auto n = vrft->Find("max_delay_samples")) {
+      v.max_delay_samples = static_cast<int>(n->IntegerIn(1, 8));
+    }
+    for (const auto& [key, value] :
+         {std::pair{"short_circuit_b0", &v.short_circuit_b0}, std::pair{"arc_b0", &v.arc_b0}}) {
+      if (const auto b = vrft->Find(key)) {
+        *value = b->PositiveNumber();
+        if (!(*value < 1.0)) b->Fail("b0 must lie in (0, 1)");
+      }
+    }
+    RejectUnknownKeys(*vrft, {"reference", "settling_fraction", "max_delay_samples",
+                              "short_circuit_b0", "arc_b0"});
+    spec.vrft = v;
+  }
   RejectUnknownKeys(root, {"schema", "description", "control_rate_Hz",
                            "computation_delay_samples", "e_w_limits_V", "short_circuit", "arc",
-                           "switching", "loop_health", "scenarios"});
+                           "switching", "loop_health", "scenarios", "vrft"});
   spec.Validate();
   return spec;
 }
@@ -391,6 +417,14 @@ nlohmann::ordered_json ControlSpecToJson(const ControlSpec& spec) {
   health["e_w_limit_fraction_max"] = spec.loop_health.e_w_limit_fraction_max;
   health["detection_latency_max_s"] = spec.loop_health.detection_latency_max_s;
   json["scenarios"] = ScenarioSpecToJson(spec.scenarios);
+  if (spec.vrft) {
+    auto& v = json["vrft"];
+    v["reference"] = spec.vrft->reference;
+    v["settling_fraction"] = spec.vrft->settling_fraction;
+    v["max_delay_samples"] = spec.vrft->max_delay_samples;
+    if (std::isfinite(spec.vrft->short_circuit_b0)) v["short_circuit_b0"] = spec.vrft->short_circuit_b0;
+    if (std::isfinite(spec.vrft->arc_b0)) v["arc_b0"] = spec.vrft->arc_b0;
+  }
   return json;
 }
 

@@ -112,8 +112,18 @@ VrftDesign DesignVrft(const VrftPhaseSegments& segments, const ControlSpec& spec
   bool meets = true;
   for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
     VrftPhaseResult result;
+    // The spec's "vrft" section, when given, sets the reference model.
+    VrftOptions phase_options = options;
+    if (spec.vrft) {
+      phase_options.reference_kind = spec.vrft->reference;
+      phase_options.reference_settling_fraction = spec.vrft->settling_fraction;
+      phase_options.max_auxiliary_delay = spec.vrft->max_delay_samples;
+      const double b0 =
+          phase == Phase::kShortCircuit ? spec.vrft->short_circuit_b0 : spec.vrft->arc_b0;
+      if (std::isfinite(b0)) phase_options.reference_b0 = b0;
+    }
     try {
-      result = DesignPhaseVrft(phase, segments.phase(phase), spec, options);
+      result = DesignPhaseVrft(phase, segments.phase(phase), spec, phase_options);
     } catch (const std::invalid_argument& e) {
       std::string logs;
       for (const auto& l : segments.logs) logs += (logs.empty() ? "" : ", ") + l.path;

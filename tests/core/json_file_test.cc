@@ -59,6 +59,10 @@ TEST(JsonNode, ReadsAnIntegerOnlyInsideItsRangeAndSaysTheRange) {
   EXPECT_THAT(testing::InputErrorOf([&] { root.At("half").IntegerIn(0, 10); }),
               HasSubstr("$.half: expected an integer in [0, 10], found 2.5"));
   EXPECT_THAT(testing::InputErrorOf([&] { root.At("whole_float").Integer(); }), HasSubstr("found 2.0"));
+  // A non-negative value (the parser keeps it unsigned) below a positive
+  // minimum: refused too.
+  EXPECT_THAT(testing::InputErrorOf([&] { root.At("ok").IntegerIn(4294967296ll, 5000000000ll); }),
+              HasSubstr("expected an integer in [4294967296, 5000000000], found 4294967295"));
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "gmaw/design/vrft_design.h"
 #include "gmaw/controller/discrete_pid.h"
 #include "gmaw/core/errors.h"
+#include "gmaw/core/json_file.h"
 #include "gmaw/design/time_response.h"
 #include "gmaw/sim/process_simulator.h"
 #include "testing/paper_inputs.h"
@@ -166,6 +167,41 @@ TEST(VrftCovariance, FallsAsOneOverTheRootOfTheLogsLength) {
   constexpr double kStandardErrorSpread = 0.3;
   EXPECT_NEAR(a.Kp_relative_error / b.Kp_relative_error, 2.0, 2.0 * kStandardErrorSpread)
       << a.Kp_relative_error << " " << b.Kp_relative_error;
+}
+
+TEST(VrftSpec, TheSpecsVrftSectionChoosesTheReferenceAndItsB0AndRefusesBadValues) {
+  const auto read = [](const std::string& vrft) {
+    nlohmann::ordered_json json = ControlSpecToJson(testing::PaperSpec());
+    json["vrft"] = nlohmann::ordered_json::parse(vrft);
+    const JsonDocument document = JsonDocument::Parse(json.dump(), "spec.json");
+    return ReadControlSpec(document.root());
+  };
+  const ControlSpec spec =
+      read(R"({ "reference": "integrator", "arc_b0": 0.05, "settling_fraction": 0.7 })");
+  ASSERT_TRUE(spec.vrft.has_value());
+  EXPECT_EQ(spec.vrft->reference, "integrator");
+  EXPECT_EQ(spec.vrft->arc_b0, 0.05);
+  EXPECT_TRUE(std::isnan(spec.vrft->short_circuit_b0));
+  // Written back as given (and not at all when absent: design.json's bytes
+  // for a spec without it stay as they were).
+  EXPECT_EQ(ControlSpecToJson(spec).at("vrft").at("arc_b0"), 0.05);
+  EXPECT_FALSE(ControlSpecToJson(testing::PaperSpec()).contains("vrft"));
+  for (const char* bad : {R"({ "reference": "fast" })", R"({ "arc_b0": 1.5 })",
+                          R"({ "settling_fraction": 2 })", R"({ "max_delay_samples": 0 })",
+                          R"({ "refrence": "auto" })"}) {
+    EXPECT_THROW(read(bad), InputError) << bad;
+  }
+  // The design takes it: the arc's integrator reference with that b0.
+  const CircuitModel model = testing::PaperModel();
+  ControlSpec paper = testing::PaperSpec();
+  paper.vrft = spec.vrft;
+  ProcessSimulationOptions o = PrbsExperiment(9, 3.0);
+  o.duration_s = 0.5;
+  const VrftDesign design =
+      DesignVrft(VrftSegmentsFromLogs({SimulateProcess(model, o).log}, paper), paper);
+  EXPECT_EQ(design.arc.reference.kind, "integrator");
+  EXPECT_EQ(design.arc.reference.b0, 0.05);
+  EXPECT_EQ(design.short_circuit.reference.kind, "integrator");
 }
 
 TEST(VrftReference, TheReferenceModelSettlesWithinItsTargetAndHasUnitGain) {

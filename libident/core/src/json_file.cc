@@ -198,7 +198,8 @@ long long JsonNode::IntegerIn(long long min, long long max) const {
   // beyond the range of long long.
   const bool in_range =
       value_->is_number_unsigned()
-          ? (max >= 0 && value_->get<std::uint64_t>() <= static_cast<std::uint64_t>(max))
+          ? (max >= 0 && value_->get<std::uint64_t>() <= static_cast<std::uint64_t>(max) &&
+             (min <= 0 || value_->get<std::uint64_t>() >= static_cast<std::uint64_t>(min)))
           : (value_->get<std::int64_t>() >= min && value_->get<std::int64_t>() <= max);
   if (!in_range) Fail("expected " + range + ", found " + value_->dump());
   return value_->get<long long>();

@@ -81,6 +81,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -233,6 +234,21 @@ struct ScenarioSpec {
   double ramp_rate_error_max = 0.03;
 };
 
+// The reference model of gmaw-design --from-logs (vrft.h), optional in
+// spec.json and written back only when given:
+//   "vrft": { "reference": "auto" | "integrator" | "slow pole",
+//             "settling_fraction": 0.8,     T_d within this x t_s, (0.05, 1]
+//             "max_delay_samples": 1,       E_W's delay the data may show, [1, 8]
+//             "short_circuit_b0": 0.2,      the integrator reference's b0
+//             "arc_b0": 0.05 }              per phase, (0, 1); absent: from t_s
+struct VrftSpec {
+  std::string reference = "auto";
+  double settling_fraction = 0.8;
+  int max_delay_samples = 1;
+  double short_circuit_b0 = std::numeric_limits<double>::quiet_NaN();
+  double arc_b0 = std::numeric_limits<double>::quiet_NaN();
+};
+
 struct ControlSpec {
   double control_rate_Hz = 100000;
   int computation_delay_samples = 1;
@@ -244,6 +260,7 @@ struct ControlSpec {
   SwitchingSpec switching;
   LoopHealthSpec loop_health;
   ScenarioSpec scenarios;
+  std::optional<VrftSpec> vrft;  // "vrft": given or not
 
   double sample_time_s() const { return 1.0 / control_rate_Hz; }
   const PhaseSpec& phase(Phase p) const {
