@@ -541,32 +541,28 @@ void SimulateClosedLoop(WeldPlant& plant, const ControllerConfig& config,
 
 namespace {
 
-nlohmann::ordered_json NumberOrNull(double value) {
-  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json();
-}
-
 nlohmann::ordered_json PhaseResultToJson(const ClosedLoopPhaseResult& p) {
   nlohmann::ordered_json json;
   json["phases"] = p.phases;
   json["target_didt_A_per_s"] = p.target_didt_A_per_s;
-  json["didt_A_per_s"] = NumberOrNull(p.didt_A_per_s);
-  json["didt_error"] = NumberOrNull(p.didt_error);
-  json["true_didt_A_per_s"] = NumberOrNull(p.true_didt_A_per_s);
-  json["true_didt_error"] = NumberOrNull(p.true_didt_error);
+  json["didt_A_per_s"] = JsonNumber(p.didt_A_per_s);
+  json["didt_error"] = JsonNumber(p.didt_error);
+  json["true_didt_A_per_s"] = JsonNumber(p.true_didt_A_per_s);
+  json["true_didt_error"] = JsonNumber(p.true_didt_error);
   json["settled"] = p.settled;
-  json["settling_time_mean_s"] = NumberOrNull(p.settling_time_mean_s);
-  json["settling_time_max_s"] = NumberOrNull(p.settling_time_max_s);
-  json["mean_response_settling_time_s"] = NumberOrNull(p.mean_response_settling_time_s);
+  json["settling_time_mean_s"] = JsonNumber(p.settling_time_mean_s);
+  json["settling_time_max_s"] = JsonNumber(p.settling_time_max_s);
+  json["mean_response_settling_time_s"] = JsonNumber(p.mean_response_settling_time_s);
   json["detection"] = {{"detected", p.detected},
                        {"missed", p.missed},
                        {"late", p.late},
                        {"false", p.false_detections},
-                       {"delay_mean_s", NumberOrNull(p.detection_delay_mean_s)},
-                       {"delay_p95_s", NumberOrNull(p.detection_delay_p95_s)},
-                       {"delay_max_s", NumberOrNull(p.detection_delay_max_s)}};
-  json["ramp_error_sd"] = NumberOrNull(p.ramp_error_sd);
-  json["oscillation"] = {{"rms_A", NumberOrNull(p.oscillation_rms_A)},
-                         {"frequency_Hz", NumberOrNull(p.oscillation_frequency_Hz)}};
+                       {"delay_mean_s", JsonNumber(p.detection_delay_mean_s)},
+                       {"delay_p95_s", JsonNumber(p.detection_delay_p95_s)},
+                       {"delay_max_s", JsonNumber(p.detection_delay_max_s)}};
+  json["ramp_error_sd"] = JsonNumber(p.ramp_error_sd);
+  json["oscillation"] = {{"rms_A", JsonNumber(p.oscillation_rms_A)},
+                         {"frequency_Hz", JsonNumber(p.oscillation_frequency_Hz)}};
   return json;
 }
 

@@ -15,15 +15,26 @@
 
 namespace gmaw {
 
-void CheckDesignInputsAgainstMachine(const MachineDescription& machine,
-                                     const std::string& machine_path,
-                                     const CircuitModel& model, const std::string& model_path,
-                                     const ControlSpec& spec, const std::string& spec_path) {
+namespace {
+
+// The spec's half of CheckDesignInputsAgainstMachine: what it asks of the
+// machine (MachineContradiction), named with both files.
+void CheckSpecAgainstMachine(const MachineDescription& machine, const std::string& machine_path,
+                             const ControlSpec& spec, const std::string& spec_path) {
   const std::string contradiction = MachineContradiction(
       machine, spec.control_rate_Hz, spec.e_w_min_V, spec.e_w_max_V);
   if (!contradiction.empty()) {
     throw InputError(spec_path + " and " + machine_path + ": " + contradiction);
   }
+}
+
+}  // namespace
+
+void CheckDesignInputsAgainstMachine(const MachineDescription& machine,
+                                     const std::string& machine_path,
+                                     const CircuitModel& model, const std::string& model_path,
+                                     const ControlSpec& spec, const std::string& spec_path) {
+  CheckSpecAgainstMachine(machine, machine_path, spec, spec_path);
   if (!IsMachineSource(machine, model.known)) {
     char message[300];
     std::snprintf(message, sizeof message,
@@ -66,14 +77,20 @@ std::string VrftMethod(const VrftOptions& options) {
   return std::string("vrft (") + VrftEstimatorName(options.estimator) + ")";
 }
 
+// --from-logs's logs, as the options read them, E_W required.
+std::vector<WeldLog> ReadVrftLogs(const DesignCommandOptions& options) {
+  LogReadOptions read = options.log_read;
+  read.require_source_voltage = true;
+  std::vector<WeldLog> logs;
+  for (const std::string& path : options.vrft_log_paths) logs.push_back(ReadWeldLog(path, read));
+  return logs;
+}
+
 DesignCommandResult RunVrftDesignCommand(const DesignCommandOptions& options,
                                          std::ostream& out) {
   if (options.plan_experiment) {
     const ControlSpec spec = ReadControlSpec(options.spec_path);
-    std::vector<WeldLog> logs;
-    LogReadOptions read = options.log_read;
-    read.require_source_voltage = true;
-    for (const std::string& path : options.vrft_log_paths) logs.push_back(ReadWeldLog(path, read));
+    const std::vector<WeldLog> logs = ReadVrftLogs(options);
     DesignCommandResult result;
     result.vrft = DesignVrft(VrftSegmentsFromLogs(logs, spec), spec, options.vrft);
     result.plan = PlanExperiment(logs, *result.vrft, options.precision);
@@ -105,18 +122,14 @@ DesignCommandResult RunVrftDesignCommand(const DesignCommandOptions& options,
     sources.machine = ReadMachineDescription(options.machine_path);
     sources.machine_path = options.machine_path;
     sources.machine_sha256 = Sha256OfFile(options.machine_path);
-    const std::string contradiction = MachineContradiction(
-        *sources.machine, spec.control_rate_Hz, spec.e_w_min_V, spec.e_w_max_V);
-    if (!contradiction.empty())
-      throw InputError(options.spec_path + " and " + options.machine_path + ": " + contradiction);
-    if (model)
+    if (model) {
       CheckDesignInputsAgainstMachine(*sources.machine, options.machine_path, *model,
                                       options.model_path, spec, options.spec_path);
+    } else {
+      CheckSpecAgainstMachine(*sources.machine, options.machine_path, spec, options.spec_path);
+    }
   }
-  std::vector<WeldLog> logs;
-  LogReadOptions read = options.log_read;
-  read.require_source_voltage = true;
-  for (const std::string& path : options.vrft_log_paths) logs.push_back(ReadWeldLog(path, read));
+  const std::vector<WeldLog> logs = ReadVrftLogs(options);
   result.vrft = DesignVrft(VrftSegmentsFromLogs(logs, spec), spec, options.vrft);
   const VrftDesign& vrft = *result.vrft;
 

@@ -15,7 +15,6 @@ using Json = nlohmann::ordered_json;
 constexpr char kDesignSchema[] = "gmaw-design/1";
 constexpr char kEvaluationSchema[] = "gmaw-evaluation/1";
 
-Json Number(double value) { return std::isfinite(value) ? Json(value) : Json(); }
 
 Json Points(const std::vector<std::complex<double>>& points) {
   Json array = Json::array();
@@ -143,23 +142,23 @@ Json LoopAnalysisToJson(const LoopAnalysis& a) {
   const SettlingRegion region{a.spec.settling_time_s, a.spec.settling_band};
   j["settling_region"]["decay_rate_per_s"] = region.decay_rate_per_s();
   if (a.is_discrete()) j["settling_region"]["z_radius"] = region.z_radius(a.sample_time_s);
-  j["settling_time_from_poles_s"] = Number(a.pole_settling.settling_time_s);
-  j["settling_time_from_response_s"] = Number(a.settling_time_from_response_s);
+  j["settling_time_from_poles_s"] = JsonNumber(a.pole_settling.settling_time_s);
+  j["settling_time_from_response_s"] = JsonNumber(a.settling_time_from_response_s);
   j["onset"]["current_A"] = a.onset.current_A;
   j["onset"]["e_w_offset_V"] = a.onset.e_w_offset_V;
-  j["settling_time_after_switch_s"] = Number(a.settling_time_after_switch_s);
+  j["settling_time_after_switch_s"] = JsonNumber(a.settling_time_after_switch_s);
   j["ramp_duration_s"] = a.ramp_duration_s;
-  j["ramp_rate_error"] = Number(a.ramp_rate_error);
+  j["ramp_rate_error"] = JsonNumber(a.ramp_rate_error);
   j["settling_band"] = a.spec.settling_band;
-  j["velocity_constant_per_s"] = Number(a.velocity_constant_per_s);
-  j["ramp_tracking_error_A"] = Number(a.ramp_tracking_error_A);
+  j["velocity_constant_per_s"] = JsonNumber(a.velocity_constant_per_s);
+  j["ramp_tracking_error_A"] = JsonNumber(a.ramp_tracking_error_A);
   auto& m = j["margins"];
-  m["gain_margin_dB"] = Number(a.margins.gain_margin_dB);
-  m["phase_crossover_rad_per_s"] = Number(a.margins.phase_crossover_rad_per_s);
-  m["phase_margin_deg"] = Number(a.margins.phase_margin_deg);
-  m["gain_crossover_rad_per_s"] = Number(a.margins.gain_crossover_rad_per_s);
-  m["peak_sensitivity"] = Number(a.margins.peak_sensitivity);
-  m["peak_sensitivity_rad_per_s"] = Number(a.margins.peak_sensitivity_rad_per_s);
+  m["gain_margin_dB"] = JsonNumber(a.margins.gain_margin_dB);
+  m["phase_crossover_rad_per_s"] = JsonNumber(a.margins.phase_crossover_rad_per_s);
+  m["phase_margin_deg"] = JsonNumber(a.margins.phase_margin_deg);
+  m["gain_crossover_rad_per_s"] = JsonNumber(a.margins.gain_crossover_rad_per_s);
+  m["peak_sensitivity"] = JsonNumber(a.margins.peak_sensitivity);
+  m["peak_sensitivity_rad_per_s"] = JsonNumber(a.margins.peak_sensitivity_rad_per_s);
   j["meets_settling"] = a.meets_settling;
   return j;
 }
@@ -170,7 +169,7 @@ Json PhaseDesignToJson(const PhaseDesign& d,
   j["gains"] = PidGainsToJson(d.gains);
   double w_a = 0, w_b = 0;
   ZerosOfGains(d.gains, &w_a, &w_b);
-  j["zeros_rad_per_s"] = {Number(w_a), Number(w_b)};
+  j["zeros_rad_per_s"] = {JsonNumber(w_a), JsonNumber(w_b)};
   j["high_frequency_gain_V_per_A"] = d.gains.Kp * (1 + d.gains.N);
   j["method"] = d.method;
   j["retuned_in_z_plane"] = d.retuned_in_z_plane;
@@ -185,15 +184,15 @@ Json PhaseDesignToJson(const PhaseDesign& d,
   c["a_d"] = static_cast<double>(coefficients.pid.a_d);
   c["b_d"] = static_cast<double>(coefficients.pid.b_d);
   auto& step = j["discrete"]["step"];
-  step["rise_time_s"] = Number(d.step.rise_time_s);
-  step["overshoot"] = Number(d.step.overshoot);
-  step["settling_time_s"] = Number(d.step.settling_time_s);
+  step["rise_time_s"] = JsonNumber(d.step.rise_time_s);
+  step["overshoot"] = JsonNumber(d.step.overshoot);
+  step["settling_time_s"] = JsonNumber(d.step.settling_time_s);
   step["meets_spec"] = d.meets_step;
-  j["settling_margin_s"] = Number(d.settling_margin_s);
+  j["settling_margin_s"] = JsonNumber(d.settling_margin_s);
   if (!d.scenarios.results.empty()) j["scenarios"] = PhaseScenariosToJson(d.scenarios);
   if (!d.meets_spec && d.continuous_design) {
-    j["fastest_settling_time_s"] = Number(d.fastest_settling_time_s);
-    j["control_rate_that_meets_Hz"] = Number(d.control_rate_that_meets_Hz);
+    j["fastest_settling_time_s"] = JsonNumber(d.fastest_settling_time_s);
+    j["control_rate_that_meets_Hz"] = JsonNumber(d.control_rate_that_meets_Hz);
   }
   j["meets_spec"] = d.meets_spec;
   j["message"] = d.message;

@@ -338,18 +338,17 @@ std::string DescribeScenario(const ScenarioResult& r) {
 
 nlohmann::ordered_json PhaseScenariosToJson(const PhaseScenarios& s) {
   using Json = nlohmann::ordered_json;
-  const auto number = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
   Json list = Json::array();
   for (const ScenarioResult& r : s.results) {
     list.push_back({{"name", r.scenario.name},
                     {"kind", ScenarioKindName(r.scenario.kind)},
                     {"stable", r.stable},
-                    {"peak_sensitivity", number(r.peak_sensitivity)},
-                    {"gain_margin_dB", number(r.gain_margin_dB)},
-                    {"phase_margin_deg", number(r.phase_margin_deg)},
-                    {"settling_time_s", number(r.settling_time_s)},
-                    {"ramp_rate_error", number(r.ramp_rate_error)},
-                    {"cost", number(r.cost)},
+                    {"peak_sensitivity", JsonNumber(r.peak_sensitivity)},
+                    {"gain_margin_dB", JsonNumber(r.gain_margin_dB)},
+                    {"phase_margin_deg", JsonNumber(r.phase_margin_deg)},
+                    {"settling_time_s", JsonNumber(r.settling_time_s)},
+                    {"ramp_rate_error", JsonNumber(r.ramp_rate_error)},
+                    {"cost", JsonNumber(r.cost)},
                     {"passes", r.passes}});
   }
   Json json;

@@ -12,6 +12,7 @@
 
 #include "gmaw/design/phase_onset.h"
 #include "gmaw/design/pid_gains.h"
+#include "gmaw/core/json_file.h"
 
 namespace gmaw {
 namespace {
@@ -188,14 +189,13 @@ RobustPhaseSearch RobustPhasePid(const CircuitModel& model, Phase phase,
 
 nlohmann::ordered_json RobustPhaseSearchToJson(const RobustPhaseSearch& s) {
   using Json = nlohmann::ordered_json;
-  const auto number = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
   Json j;
   j["objective"] = "minimax over the nominal loop and the scenarios of max(settling / "
                    "allowed, |ramp error| / ramp_rate_error_max), stability and Ms bounded";
   j["scenarios"] = s.scenarios;
   j["start_gains"] = PidGainsToJson(s.start);
-  j["start_cost"] = number(s.start_cost);
-  j["cost"] = number(s.cost);
+  j["start_cost"] = JsonNumber(s.start_cost);
+  j["cost"] = JsonNumber(s.cost);
   j["evaluations"] = s.evaluations;
   return j;
 }

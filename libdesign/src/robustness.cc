@@ -9,6 +9,7 @@
 
 #include "gmaw/design/controller_config.h"
 #include "gmaw/core/random.h"
+#include "gmaw/core/json_file.h"
 
 namespace gmaw {
 namespace {
@@ -27,9 +28,6 @@ CircuitModel Scaled(const CircuitModel& nominal,
   return m;
 }
 
-nlohmann::ordered_json Number(double value) {
-  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json();
-}
 
 void Summarise(const std::vector<RobustnessSample>& samples, Phase phase,
                double settling_time_s, RobustnessPhaseSummary* s) {
@@ -67,13 +65,13 @@ nlohmann::ordered_json SummaryToJson(const RobustnessPhaseSummary& s) {
   nlohmann::ordered_json j;
   j["unstable_models"] = s.unstable;
   j["models_meeting_settling"] = s.meeting_settling;
-  j["worst_settling_time_s"] = Number(s.worst_settling_time_s);
+  j["worst_settling_time_s"] = JsonNumber(s.worst_settling_time_s);
   j["worst_settling_model"] = s.worst_settling_model;
-  j["worst_peak_sensitivity"] = Number(s.worst_peak_sensitivity);
+  j["worst_peak_sensitivity"] = JsonNumber(s.worst_peak_sensitivity);
   j["worst_peak_sensitivity_model"] = s.worst_peak_sensitivity_model;
-  j["worst_didt_error"] = Number(s.worst_didt_error);
+  j["worst_didt_error"] = JsonNumber(s.worst_didt_error);
   j["worst_didt_model"] = s.worst_didt_model;
-  j["worst_switch_settling_s"] = Number(s.worst_switch_settling_s);
+  j["worst_switch_settling_s"] = JsonNumber(s.worst_switch_settling_s);
   j["models_missing_detections"] = s.models_missing_detections;
   return j;
 }
@@ -185,8 +183,8 @@ nlohmann::ordered_json RobustnessToJson(const RobustnessResult& result) {
     nlohmann::ordered_json settling = nlohmann::ordered_json::array();
     nlohmann::ordered_json didt = nlohmann::ordered_json::array();
     for (const RobustnessSample& s : result.samples) {
-      settling.push_back(Number(s.phase(phase).settling_time_s));
-      didt.push_back(Number(s.phase(phase).didt_error));
+      settling.push_back(JsonNumber(s.phase(phase).settling_time_s));
+      didt.push_back(JsonNumber(s.phase(phase).didt_error));
     }
     p["settling_time_s"] = settling;
     p["didt_error"] = didt;

@@ -70,19 +70,6 @@ double PoleRadius(const QPolynomial& p) {
   return radius;
 }
 
-// The step response of T_d, and the first sample from which it stays
-// within `band` of 1 up to `horizon` samples (horizon + 1: not settled).
-int ReferenceSettlingSamples(double b0, int d, double band, int horizon) {
-  const QPolynomial D = ReferenceDenominator(b0, d);
-  if (PoleRadius(D) >= 1.0) return horizon + 1;
-  Signal unit(static_cast<std::size_t>(horizon), 1.0);
-  const Signal y = Filter(Multiply({b0}, Delay(d + 1)), D, unit);
-  int settled = 0;
-  for (int k = 0; k < horizon; ++k)
-    if (std::abs(y[static_cast<std::size_t>(k)] - 1.0) > band) settled = k + 1;
-  return settled;
-}
-
 // The first sample from which y stays within band x scale of final (the
 // signal's length + 1: not settled).
 std::size_t SettledFrom(const Signal& y, double final_value, double band_abs) {
@@ -90,6 +77,17 @@ std::size_t SettledFrom(const Signal& y, double final_value, double band_abs) {
   for (std::size_t k = 0; k < y.size(); ++k)
     if (std::abs(y[k] - final_value) > band_abs) settled = k + 1;
   return settled >= y.size() ? y.size() + 1 : settled;
+}
+
+// The step response of T_d, and the first sample from which it stays
+// within `band` of 1 up to `horizon` samples (at most horizon; horizon + 1:
+// unstable).
+int ReferenceSettlingSamples(double b0, int d, double band, int horizon) {
+  const QPolynomial D = ReferenceDenominator(b0, d);
+  if (PoleRadius(D) >= 1.0) return horizon + 1;
+  Signal unit(static_cast<std::size_t>(horizon), 1.0);
+  const Signal y = Filter(Multiply({b0}, Delay(d + 1)), D, unit);
+  return static_cast<int>(std::min(SettledFrom(y, 1.0, band), static_cast<std::size_t>(horizon)));
 }
 
 // The samples a filter whose slowest (double) pole has radius rho needs
@@ -520,10 +518,8 @@ Prediction Predict(const TransferFunction& closed_loop, const TransferFunction& 
     energy += h_d * h_d;
   }
   p.model_reference_error = std::sqrt(difference / energy);
-  std::size_t settled = 0;
-  for (std::size_t k = 0; k < s.size(); ++k)
-    if (std::abs(s[k] - 1.0) > band) settled = k + 1;
-  p.settling_time_s = settled >= s.size() ? kInfinity : settled * closed_loop.sample_time_s;
+  const std::size_t settled = SettledFrom(s, 1.0, band);
+  p.settling_time_s = settled > s.size() ? kInfinity : settled * closed_loop.sample_time_s;
   return p;
 }
 
@@ -562,22 +558,6 @@ void VrftOptions::Validate() const {
   if (!text.empty()) throw std::invalid_argument("VRFT options: " + text.substr(0, text.size() - 2));
 }
 
-TransferFunction VrftAuxiliaryModel::InZ(double sample_time_s) const {
-  // B(q) / A(q), both times z^m, m their longer degree (b[0] = 0: the
-  // leading zeros of the numerator drop out).
-  const std::size_t m = std::max(a.size(), b.size());
-  std::vector<double> num = b, den = a;
-  num.resize(m, 0.0);
-  den.resize(m, 0.0);
-  std::size_t lead = 0;
-  while (lead + 1 < num.size() && num[lead] == 0.0) ++lead;
-  TransferFunction g;
-  g.numerator = Polynomial(std::vector<double>(num.begin() + static_cast<std::ptrdiff_t>(lead), num.end()));
-  g.denominator = Polynomial(den);
-  g.sample_time_s = sample_time_s;
-  return g;
-}
-
 namespace {
 
 // q-polynomials a / b as a function of z (both times z^n).
@@ -611,6 +591,9 @@ std::pair<std::size_t, std::size_t> ReferenceSettling(const VrftReference& r, do
 }  // namespace
 
 TransferFunction VrftReference::InZ(double T) const { return gmaw::InZ(numerator, denominator, T); }
+
+// B(q) / A(q): its numerator's leading zeros (E_W's delay) drop out.
+TransferFunction VrftAuxiliaryModel::InZ(double T) const { return gmaw::InZ(b, a, T); }
 
 VrftReference VrftIntegratorReference(double b0, int d) {
   VrftReference r;
@@ -671,16 +654,7 @@ std::optional<VrftReference> VrftSlowPoleReferenceFor(double p, double settling_
 }
 
 TransferFunction VrftReferenceModel(double b0, double sample_time_s, int d) {
-  // b0 q^(d+1) / (1 - q + b0 q^(d+1)) = b0 / (z^(d+1) - z^d + b0).
-  std::vector<double> denominator(static_cast<std::size_t>(d) + 2, 0.0);
-  denominator[0] = 1.0;
-  denominator[1] = -1.0;
-  denominator.back() += b0;
-  TransferFunction t;
-  t.numerator = Polynomial::Constant(b0);
-  t.denominator = Polynomial(denominator);
-  t.sample_time_s = sample_time_s;
-  return t;
+  return VrftIntegratorReference(b0, d).InZ(sample_time_s);
 }
 
 double VrftReferenceB0(double settling_time_s, double band, double sample_time_s, int d) {
@@ -755,10 +729,8 @@ DisturbanceResponse StepDisturbanceResponse(const TransferFunction& plant_z, con
   const int samples = static_cast<int>(std::ceil(50e-3 / T));
   const Signal s = DiscreteStep(response, samples);
   for (double v : s) result.peak_A = std::max(result.peak_A, std::abs(v));
-  std::size_t settled = 0;
-  for (std::size_t k = 0; k < s.size(); ++k)
-    if (std::abs(s[k]) > band * result.peak_A) settled = k + 1;
-  if (settled < s.size()) result.settling_time_s = settled * T;
+  const std::size_t settled = SettledFrom(s, 0.0, band * result.peak_A);
+  if (settled <= s.size()) result.settling_time_s = settled * T;
   return result;
 }
 
@@ -789,6 +761,14 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
   }
   if (data.u.empty())
     throw std::invalid_argument(std::string("no ") + PhaseName(phase) + " segment in the logs");
+  // The median segment's length, in samples.
+  const std::size_t median_segment_samples = [&] {
+    std::vector<std::size_t> lengths;
+    for (const Signal& y : data.y) lengths.push_back(y.size());
+    std::nth_element(lengths.begin(), lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2),
+                     lengths.end());
+    return lengths[lengths.size() / 2];
+  }();
 
   const QPolynomial A_u = WhiteningFilter(data, options.input_whitening_order);
   result.auxiliary = AuxiliaryModel(data, options);
@@ -846,10 +826,7 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
     slow_pole_fractions = {0.6, 0.75, 1.0};
     // Its poles must let the filters' transient die out within a third of
     // the median segment, or too few rows are left.
-    std::vector<std::size_t> lengths;
-    for (const Signal& y : data.y) lengths.push_back(y.size());
-    std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
-    const double transient_max = lengths[lengths.size() / 2] / 3.0;
+    const double transient_max = static_cast<double>(median_segment_samples) / 3.0;
     for (double rho = 0.5; rho < 0.9999; rho += 0.0005)
       if (DecaySamples(rho, options.transient_tolerance) <= transient_max) max_radius = rho;
   }
@@ -873,13 +850,7 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
     bool b_i_fixed = false;
   };
   // The median phase's duration (for a b_i the data leave undetermined).
-  double median_phase_s = 0;
-  {
-    std::vector<std::size_t> lengths;
-    for (const Signal& y : data.y) lengths.push_back(y.size());
-    std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
-    median_phase_s = static_cast<double>(lengths[lengths.size() / 2]) * T;
-  }
+  const double median_phase_s = static_cast<double>(median_segment_samples) * T;
   std::string last_problem = "no derivative pole gave valid gains";
   // The best controller for one reference model over the derivative poles.
   const auto design_for = [&](const VrftReference& reference) {

@@ -8,26 +8,18 @@
 
 #include "gmaw/core/errors.h"
 #include "gmaw/core/file_io.h"
+#include "gmaw/core/json_file.h"
 
 namespace gmaw {
 namespace {
 
 using Json = nlohmann::ordered_json;
 
-Json Number(double value) { return std::isfinite(value) ? Json(value) : Json(); }
 
 Json Vector(const Eigen::VectorXd& v) {
   Json j = Json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) j.push_back(Number(v(i)));
+  for (Eigen::Index i = 0; i < v.size(); ++i) j.push_back(JsonNumber(v(i)));
   return j;
-}
-
-// Sorted sample indices -> a flag per sample.
-std::vector<bool> Flags(std::size_t n, const std::vector<std::size_t>& indices) {
-  std::vector<bool> flags(n, false);
-  for (std::size_t k : indices)
-    if (k < n) flags[k] = true;
-  return flags;
 }
 
 }  // namespace
@@ -67,8 +59,8 @@ VrftPhaseSegments VrftSegmentsFromLogs(const std::vector<WeldLog>& logs, const C
     if (!log.path.empty()) summary.sha256 = Sha256OfFile(log.path);
     summary.rate_Hz = rate_Hz;
     summary.decimation = m;
-    std::vector<bool> bad = Flags(log.size(), log.current_saturated);
-    const std::vector<bool> voltage_bad = Flags(log.size(), log.voltage_saturated);
+    std::vector<bool> bad = SampleFlags(log.size(), log.current_saturated);
+    const std::vector<bool> voltage_bad = SampleFlags(log.size(), log.voltage_saturated);
     for (std::size_t k = 0; k < bad.size(); ++k) bad[k] = bad[k] || voltage_bad[k];
     for (const SamplingGap& gap : log.gaps)
       if (gap.index < bad.size()) bad[gap.index] = true;
@@ -225,8 +217,8 @@ Json VrftPhaseToJson(const VrftPhaseResult& r) {
   ref["loop_delay_samples"] = r.computation_delay_samples + r.auxiliary.delay_samples;
   ref["numerator_q"] = r.reference.numerator;
   ref["denominator_q"] = r.reference.denominator;
-  ref["settling_time_s"] = Number(r.reference.settling_time_s);
-  ref["disturbance_settling_time_s"] = Number(r.reference.disturbance_settling_time_s);
+  ref["settling_time_s"] = JsonNumber(r.reference.settling_time_s);
+  ref["disturbance_settling_time_s"] = JsonNumber(r.reference.disturbance_settling_time_s);
   j["segments"] = r.segments;
   j["rows"] = r.rows;
   j["transient_rows_per_segment"] = r.transient_rows_per_segment;
@@ -234,22 +226,22 @@ Json VrftPhaseToJson(const VrftPhaseResult& r) {
   j["theta"] = Vector(r.theta);
   j["theta_instrumental_variables"] = Vector(r.theta_instrumental);
   j["theta_least_squares"] = Vector(r.theta_least_squares);
-  j["least_squares_Kp_bias"] = Number(r.least_squares_Kp_bias);
-  j["Kp_relative_standard_error"] = Number(r.Kp_relative_error);
-  j["b_i_relative_standard_error"] = Number(r.b_i_relative_error);
+  j["least_squares_Kp_bias"] = JsonNumber(r.least_squares_Kp_bias);
+  j["Kp_relative_standard_error"] = JsonNumber(r.Kp_relative_error);
+  j["b_i_relative_standard_error"] = JsonNumber(r.b_i_relative_error);
   j["b_i_determined"] = r.b_i_determined;
   j["b_i_fixed"] = r.b_i_fixed;
-  j["vrft_cost"] = Number(r.vrft_cost);
+  j["vrft_cost"] = JsonNumber(r.vrft_cost);
   j["auxiliary_model"]["order"] = r.auxiliary.order;
   j["auxiliary_model"]["delay_samples"] = r.auxiliary.delay_samples;
   j["auxiliary_model"]["a"] = r.auxiliary.a;
   j["auxiliary_model"]["b"] = r.auxiliary.b;
-  j["auxiliary_model"]["simulation_rms_A"] = Number(r.auxiliary.simulation_rms_A);
+  j["auxiliary_model"]["simulation_rms_A"] = JsonNumber(r.auxiliary.simulation_rms_A);
   j["predicted"]["stable"] = r.predicted_stable;
-  j["predicted"]["model_reference_error"] = Number(r.predicted_model_reference_error);
-  j["predicted"]["settling_time_s"] = Number(r.predicted_settling_time_s);
-  j["predicted"]["disturbance_peak_A_per_V"] = Number(r.predicted_disturbance_peak_A);
-  j["predicted"]["disturbance_settling_time_s"] = Number(r.predicted_disturbance_settling_s);
+  j["predicted"]["model_reference_error"] = JsonNumber(r.predicted_model_reference_error);
+  j["predicted"]["settling_time_s"] = JsonNumber(r.predicted_settling_time_s);
+  j["predicted"]["disturbance_peak_A_per_V"] = JsonNumber(r.predicted_disturbance_peak_A);
+  j["predicted"]["disturbance_settling_time_s"] = JsonNumber(r.predicted_disturbance_settling_s);
   j["message"] = r.message;
   return j;
 }

@@ -70,14 +70,6 @@ class StepTable {
   std::map<long long, std::uint16_t> index_;
 };
 
-std::vector<bool> Flags(std::size_t size, const std::vector<std::size_t>& at) {
-  std::vector<bool> flags(size, false);
-  for (const std::size_t k : at) {
-    if (k < size) flags[k] = true;
-  }
-  return flags;
-}
-
 // The median sample step: the reader's measure, or, for a log made in
 // memory (by the simulator, say), measured here.
 double MedianStep(const WeldLog& log) {
@@ -147,8 +139,8 @@ IdentificationData PrepareIdentificationData(
 
   for (std::size_t k = 0; k < logs.size(); ++k) {
     const WeldLog& log = logs[k];
-    const std::vector<bool> current_full = Flags(log.size(), log.current_saturated);
-    const std::vector<bool> voltage_full = Flags(log.size(), log.voltage_saturated);
+    const std::vector<bool> current_full = SampleFlags(log.size(), log.current_saturated);
+    const std::vector<bool> voltage_full = SampleFlags(log.size(), log.voltage_saturated);
     for (const PhaseSegment& phase_segment : segments[k]) {
       if (phase_segment.phase != phase) continue;
       if (phase_segment.begin == 0 || phase_segment.end > log.size() ||

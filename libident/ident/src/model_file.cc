@@ -13,12 +13,10 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-// JSON has no NaN: an undetermined value is null.
-Json Number(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
 
 Json Numbers(const std::vector<double>& values) {
   Json array = Json::array();
-  for (const double value : values) array.push_back(Number(value));
+  for (const double value : values) array.push_back(JsonNumber(value));
   return array;
 }
 
@@ -34,25 +32,25 @@ const char* InitialCurrentName(InitialCurrent initial) {
 
 Json FitJson(const FitStatistics& fit) {
   Json json;
-  json["mse_current_A2"] = Number(fit.mse_current_A2);
-  json["mse_voltage_V2"] = Number(fit.mse_voltage_V2);
-  json["nrmse_current_pct"] = Number(fit.nrmse_current_pct);
-  json["fit_current_pct"] = Number(fit.fit_current_pct);
-  json["noise_variance_current_A2"] = Number(fit.noise_variance_current_A2);
-  json["noise_variance_voltage_V2"] = Number(fit.noise_variance_voltage_V2);
+  json["mse_current_A2"] = JsonNumber(fit.mse_current_A2);
+  json["mse_voltage_V2"] = JsonNumber(fit.mse_voltage_V2);
+  json["nrmse_current_pct"] = JsonNumber(fit.nrmse_current_pct);
+  json["fit_current_pct"] = JsonNumber(fit.fit_current_pct);
+  json["noise_variance_current_A2"] = JsonNumber(fit.noise_variance_current_A2);
+  json["noise_variance_voltage_V2"] = JsonNumber(fit.noise_variance_voltage_V2);
   json["segments"] = fit.segments;
   json["samples"] = fit.samples;
   json["voltage_samples"] = fit.voltage_samples;
-  json["mean_segment_duration_s"] = Number(fit.mean_segment_duration_s);
-  json["current_range_A"] = Json::array({Number(fit.current_min_A), Number(fit.current_max_A)});
-  json["current_mean_A"] = Number(fit.current_mean_A);
+  json["mean_segment_duration_s"] = JsonNumber(fit.mean_segment_duration_s);
+  json["current_range_A"] = Json::array({JsonNumber(fit.current_min_A), JsonNumber(fit.current_max_A)});
+  json["current_mean_A"] = JsonNumber(fit.current_mean_A);
   return json;
 }
 
 Json ThetaJson(Phase phase, const std::array<double, kMaxPhaseParameters>& theta) {
   Json json;
   for (int j = 0; j < PhaseParameterCount(phase); ++j) {
-    json[PhaseParameterName(phase, j)] = Number(theta[j]);
+    json[PhaseParameterName(phase, j)] = JsonNumber(theta[j]);
   }
   return json;
 }
@@ -62,10 +60,10 @@ Json PhaseJson(const PhaseIdentification& phase) {
   Json parameters, std_error, relative, ci95;
   Json names = Json::array();
   for (const ParameterEstimate& estimate : phase.parameters) {
-    parameters[estimate.name] = Number(estimate.value);
-    std_error[estimate.name] = Number(estimate.std_error);
-    relative[estimate.name] = Number(estimate.relative_std_error);
-    ci95[estimate.name] = Json::array({Number(estimate.ci95_low), Number(estimate.ci95_high)});
+    parameters[estimate.name] = JsonNumber(estimate.value);
+    std_error[estimate.name] = JsonNumber(estimate.std_error);
+    relative[estimate.name] = JsonNumber(estimate.relative_std_error);
+    ci95[estimate.name] = Json::array({JsonNumber(estimate.ci95_low), JsonNumber(estimate.ci95_high)});
     names.push_back(estimate.name);
   }
   json["parameters"] = parameters;
@@ -76,7 +74,7 @@ Json PhaseJson(const PhaseIdentification& phase) {
   for (Eigen::Index a = 0; a < phase.correlation.rows(); ++a) {
     Json row = Json::array();
     for (Eigen::Index b = 0; b < phase.correlation.cols(); ++b) {
-      row.push_back(Number(phase.correlation(a, b)));
+      row.push_back(JsonNumber(phase.correlation(a, b)));
     }
     matrix.push_back(row);
   }
@@ -87,7 +85,7 @@ Json PhaseJson(const PhaseIdentification& phase) {
   Json residuals;
   residuals["autocorrelation"] = Numbers(rc.autocorrelation);
   residuals["autocorrelation_white_mean"] = Numbers(rc.autocorrelation_white_mean);
-  residuals["band99"] = Number(rc.band99);
+  residuals["band99"] = JsonNumber(rc.band99);
   residuals["autocorrelation_outside"] = rc.autocorrelation_outside;
   residuals["white"] = rc.white;
   residuals["input_constant"] = rc.input_constant;
@@ -101,29 +99,29 @@ Json PhaseJson(const PhaseIdentification& phase) {
   diagnosis["spectrum"] = {{"windows", d.spectrum.windows},
                            {"frequency_Hz", Numbers(d.spectrum.frequency_Hz)},
                            {"ratio_to_white", Numbers(d.spectrum.ratio)},
-                           {"low_band_Hz", Number(d.spectrum.low_band_Hz)},
-                           {"high_band_Hz", Number(d.spectrum.high_band_Hz)},
-                           {"low_fraction", Number(d.spectrum.low_fraction)},
-                           {"high_fraction", Number(d.spectrum.high_fraction)},
-                           {"low_fraction_white", Number(d.spectrum.low_fraction_white)},
-                           {"high_fraction_white", Number(d.spectrum.high_fraction_white)},
-                           {"peak_frequency_Hz", Number(d.spectrum.peak_frequency_Hz)},
-                           {"peak_ratio", Number(d.spectrum.peak_ratio)},
+                           {"low_band_Hz", JsonNumber(d.spectrum.low_band_Hz)},
+                           {"high_band_Hz", JsonNumber(d.spectrum.high_band_Hz)},
+                           {"low_fraction", JsonNumber(d.spectrum.low_fraction)},
+                           {"high_fraction", JsonNumber(d.spectrum.high_fraction)},
+                           {"low_fraction_white", JsonNumber(d.spectrum.low_fraction_white)},
+                           {"high_fraction_white", JsonNumber(d.spectrum.high_fraction_white)},
+                           {"peak_frequency_Hz", JsonNumber(d.spectrum.peak_frequency_Hz)},
+                           {"peak_ratio", JsonNumber(d.spectrum.peak_ratio)},
                            {"low_frequency_misfit", d.spectrum.low_frequency_misfit},
                            {"high_frequency_misfit", d.spectrum.high_frequency_misfit}};
   const ResidualTimeInPhase& t = d.time_in_phase;
   diagnosis["time_in_phase"] = {{"bin_mean_A", Numbers(t.bin_mean_A)},
                                 {"bin_rms_A", Numbers(t.bin_rms_A)},
-                                {"mean_slope_A", Number(t.mean_slope_A)},
-                                {"mean_trend_t", Number(t.mean_trend_t)},
-                                {"square_slope_A2", Number(t.square_slope_A2)},
-                                {"square_trend_t", Number(t.square_trend_t)},
+                                {"mean_slope_A", JsonNumber(t.mean_slope_A)},
+                                {"mean_trend_t", JsonNumber(t.mean_trend_t)},
+                                {"square_slope_A2", JsonNumber(t.square_slope_A2)},
+                                {"square_trend_t", JsonNumber(t.square_trend_t)},
                                 {"drift", t.drift},
                                 {"growing", t.growing}};
   diagnosis["delay"] = {
       {"sum_squares_A2", d.delay.sum_squares_A2.empty() ? Json(nullptr) : Numbers(d.delay.sum_squares_A2)},
       {"best_samples", d.delay.best_samples},
-      {"lr_statistic", Number(d.delay.lr_statistic)},
+      {"lr_statistic", JsonNumber(d.delay.lr_statistic)},
       {"significant", d.delay.significant}};
   json["diagnosis"] = diagnosis;
 
@@ -140,8 +138,8 @@ Json PhaseJson(const PhaseIdentification& phase) {
   solver["termination"] = TerminationName(s.termination);
   solver["message"] = s.message;
   solver["iterations"] = s.iterations;
-  solver["initial_cost"] = Number(s.initial_cost);
-  solver["final_cost"] = Number(s.final_cost);
+  solver["initial_cost"] = JsonNumber(s.initial_cost);
+  solver["final_cost"] = JsonNumber(s.final_cost);
   solver["start"] = ThetaJson(phase.phase, s.equation_error_start);
   solver["global_start"] = s.global_search ? ThetaJson(phase.phase, s.global_start) : Json(nullptr);
   json["solver"] = solver;
@@ -153,7 +151,7 @@ Json SourceJson(const IdentificationSource& source, const std::string& sha256) {
   return {{"path", source.path},
           {"sha256", sha256},
           {"samples", source.samples},
-          {"rate_Hz", Number(source.rate_Hz)},
+          {"rate_Hz", JsonNumber(source.rate_Hz)},
           {"short_circuits", source.short_circuits},
           {"arcs", source.arcs}};
 }
@@ -178,8 +176,8 @@ nlohmann::ordered_json ModelFileJson(const ModelIdentification& result,
   json["known"] = {{"L_H", result.model.known.L_H}, {"RL_ohm", result.model.known.RL_ohm}};
   json["short_circuit"] = PhaseJson(result.short_circuit);
   json["arc"] = PhaseJson(result.arc);
-  json["fit"] = {{"mse_current_A2", Number(result.mse_current_A2)},
-                 {"mse_voltage_V2", Number(result.mse_voltage_V2)}};
+  json["fit"] = {{"mse_current_A2", JsonNumber(result.mse_current_A2)},
+                 {"mse_voltage_V2", JsonNumber(result.mse_voltage_V2)}};
   const SegmentationOptions& seg = options.segmentation;
   json["identification"] = {{"criterion", CriterionName(options.outputs)},
                             {"loss", LossName(options.loss)},
@@ -199,8 +197,8 @@ nlohmann::ordered_json ModelFileJson(const ModelIdentification& result,
     Json entry = SourceJson(validations[k].source, validation_sha256[k]);
     entry["short_circuit"] = FitJson(validations[k].short_circuit);
     entry["arc"] = FitJson(validations[k].arc);
-    entry["mse_current_A2"] = Number(validations[k].mse_current_A2);
-    entry["mse_voltage_V2"] = Number(validations[k].mse_voltage_V2);
+    entry["mse_current_A2"] = JsonNumber(validations[k].mse_current_A2);
+    entry["mse_voltage_V2"] = JsonNumber(validations[k].mse_voltage_V2);
     validation.push_back(entry);
   }
   json["validation"] = validation;
@@ -209,8 +207,8 @@ nlohmann::ordered_json ModelFileJson(const ModelIdentification& result,
                      {"accepted", verdict.accepted},
                      {"reasons", verdict.reasons},
                      {"causes", verdict.causes},
-                     {"noise_sd_current_A", {{"short_circuit", Number(verdict.noise_sd_current_sc_A)},
-                                             {"arc", Number(verdict.noise_sd_current_arc_A)}}},
+                     {"noise_sd_current_A", {{"short_circuit", JsonNumber(verdict.noise_sd_current_sc_A)},
+                                             {"arc", JsonNumber(verdict.noise_sd_current_arc_A)}}},
                      {"L_from_logs_H", std::isfinite(verdict.L_from_logs_H)
                                            ? Json(verdict.L_from_logs_H) : Json(nullptr)},
                      {"RL_from_logs_ohm", std::isfinite(verdict.RL_from_logs_ohm)
@@ -221,11 +219,11 @@ nlohmann::ordered_json ModelFileJson(const ModelIdentification& result,
     for (const PhaseAgreement* p : {&a.short_circuit, &a.arc}) {
       entry[p == &a.short_circuit ? "short_circuit" : "arc"] = {
           {"samples", p->samples},
-          {"mse_own_A2", Number(p->mse_own_A2)},
-          {"mse_joint_A2", Number(p->mse_joint_A2)},
-          {"lr_statistic", Number(p->lr_statistic)},
+          {"mse_own_A2", JsonNumber(p->mse_own_A2)},
+          {"mse_joint_A2", JsonNumber(p->mse_joint_A2)},
+          {"lr_statistic", JsonNumber(p->lr_statistic)},
           {"dof", p->dof},
-          {"p_value", Number(p->p_value)},
+          {"p_value", JsonNumber(p->p_value)},
           {"agrees", p->agrees}};
     }
     agreement.push_back(entry);

@@ -1287,5 +1287,12 @@ WeldLog ReadWeldLog(const std::string& path, const LogReadOptions& options) {
   }
 }
 
+std::vector<bool> SampleFlags(std::size_t size, const std::vector<std::size_t>& indices) {
+  std::vector<bool> flags(size, false);
+  for (const std::size_t k : indices) {
+    if (k < size) flags[k] = true;
+  }
+  return flags;
+}
 
 }  // namespace gmaw

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gmaw/core/errors.h"
+#include "gmaw/core/json_file.h"
 
 namespace gmaw {
 namespace {
@@ -332,28 +333,24 @@ std::vector<WeldMetrics> MeasureWeldLogs(const std::vector<std::string>& paths,
 }
 
 nlohmann::ordered_json WeldMetricsToJson(const WeldMetrics& m) {
-  const auto number = [](double value) -> nlohmann::ordered_json {
-    if (!std::isfinite(value)) return nullptr;
-    return value;
-  };
   nlohmann::ordered_json json;
   json["path"] = m.path;
   json["samples"] = m.samples;
-  json["rate_Hz"] = number(m.rate_Hz);
+  json["rate_Hz"] = JsonNumber(m.rate_Hz);
   json["short_circuits"] = m.short_circuits;
   json["arcs"] = m.arcs;
-  json["didt_sc_A_per_ms"] = number(m.didt_sc_A_per_ms);
-  json["didt_arc_A_per_ms"] = number(m.didt_arc_A_per_ms);
-  json["i_rms_A"] = number(m.i_rms_A);
-  json["u_rms_V"] = number(m.u_rms_V);
-  json["i_peak_mean_A"] = number(m.i_peak_mean_A);
-  json["u_peak_mean_V"] = number(m.u_peak_mean_V);
-  json["t_arc_mean_ms"] = number(m.t_arc_mean_ms);
-  json["t_arc_sd_ms"] = number(m.t_arc_sd_ms);
-  json["t_sc_mean_ms"] = number(m.t_sc_mean_ms);
-  json["t_sc_sd_ms"] = number(m.t_sc_sd_ms);
-  json["sc_rate_per_s"] = number(m.sc_rate_per_s);
-  json["ivcc"] = number(m.ivcc);
+  json["didt_sc_A_per_ms"] = JsonNumber(m.didt_sc_A_per_ms);
+  json["didt_arc_A_per_ms"] = JsonNumber(m.didt_arc_A_per_ms);
+  json["i_rms_A"] = JsonNumber(m.i_rms_A);
+  json["u_rms_V"] = JsonNumber(m.u_rms_V);
+  json["i_peak_mean_A"] = JsonNumber(m.i_peak_mean_A);
+  json["u_peak_mean_V"] = JsonNumber(m.u_peak_mean_V);
+  json["t_arc_mean_ms"] = JsonNumber(m.t_arc_mean_ms);
+  json["t_arc_sd_ms"] = JsonNumber(m.t_arc_sd_ms);
+  json["t_sc_mean_ms"] = JsonNumber(m.t_sc_mean_ms);
+  json["t_sc_sd_ms"] = JsonNumber(m.t_sc_sd_ms);
+  json["sc_rate_per_s"] = JsonNumber(m.sc_rate_per_s);
+  json["ivcc"] = JsonNumber(m.ivcc);
   json["cycles"] = m.cycles;
   json["phases_excluded"] = m.phases_excluded;
   json["warnings"] = nlohmann::ordered_json::array();

@@ -3,6 +3,7 @@
 // and the JSON path of the offending value ("model.json: $.arc.parameters.
 // E_ac_V: expected a number, found a string"), as INTERFACES.md asks.
 
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -12,6 +13,12 @@
 #include <nlohmann/json.hpp>
 
 namespace gmaw {
+
+// A number for a JSON document, which has no NaN or infinity: a value that
+// is not finite (undetermined, never reached) is written as null.
+inline nlohmann::ordered_json JsonNumber(double value) {
+  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
+}
 
 // A view of one value inside a parsed JSON document, with its path.
 // Cheap to copy; the document must outlive it.

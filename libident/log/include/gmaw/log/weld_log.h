@@ -136,6 +136,11 @@ struct WeldLog {
 // malformed row, NaN or Inf, a missing required column, a time that does
 // not increase, an empty file or a truncated last line.
 WeldLog ReadWeldLog(const std::string& path, const LogReadOptions& options = {});
+
+// A flag per sample of a log of `size` samples, true at each of `indices`
+// (its current_saturated or voltage_saturated samples; one beyond the log
+// is ignored).
+std::vector<bool> SampleFlags(std::size_t size, const std::vector<std::size_t>& indices);
 // The same from text in memory; `name` stands for the file in messages.
 WeldLog ParseWeldLog(std::string_view text, const std::string& name,
                      const LogReadOptions& options = {});
