@@ -86,6 +86,9 @@ TEST_F(PaperDesign, StaysStableAndWithinFivePercentOverTheMonteCarlo) {
 }
 
 TEST(ControllerDesign, AGradientThresholdAtHalfTheRampMissesOnsetsOfLowArcVoltageModels) {
+#if defined(GMAW_SANITIZER_BUILD)
+  GTEST_SKIP() << "two designs with the Monte Carlo: under the sanitizers the missed-onset path runs in DesignSpecEdges";
+#endif
   // Why the detector's default is a quarter of the short circuit's ramp:
   // at half of it (30 A/ms) a model whose arc voltage is low lets the
   // arc's PID cut E_W before the filtered gradient gets there, and the
@@ -171,6 +174,9 @@ TEST(ControllerDesign, RetunesInTheZPlaneWhenSamplingBreaksTheContinuousDesign) 
 }
 
 TEST(ControllerDesign, SaysTheFastestSettlingAndARateThatMeetsWhenNoGainDoes) {
+#if defined(GMAW_SANITIZER_BUILD)
+  GTEST_SKIP() << "a rate search of many designs: under the sanitizers the fastest-at-this-rate path runs in DesignControlRates' 20 kHz miss";
+#endif
   ControlSpec spec = PaperSpec();
   spec.control_rate_Hz = 20000;  // 125 us is two and a half periods
   // The rate named is the nominal spec's (the scenarios' own test is
@@ -189,6 +195,9 @@ TEST(ControllerDesign, SaysTheFastestSettlingAndARateThatMeetsWhenNoGainDoes) {
 }
 
 TEST(ControllerDesign, JudgesTheStepsOvershootAndRiseWhenTheSpecBoundsThem) {
+#if defined(GMAW_SANITIZER_BUILD)
+  GTEST_SKIP() << "four designs of the same phase for the verdict's bounds: a release-build check (every design runs the step bounds' code)";
+#endif
   // The same search with bounds the design meets, and with bounds it
   // cannot: the gains are the same, the verdict follows the bounds, and
   // the message says which bound was missed.
@@ -223,6 +232,9 @@ TEST(ControllerDesign, JudgesTheStepsOvershootAndRiseWhenTheSpecBoundsThem) {
 }
 
 TEST(ControllerDesign, RetunesAPhaseThatSettlesLateOnlyInTheSwitchedLoop) {
+#if defined(GMAW_SANITIZER_BUILD)
+  GTEST_SKIP() << "three designs at 45 kHz: under the sanitizers the retunes run in DesignControlRates' 20 kHz miss";
+#endif
   // At 45 kHz the short circuit's first design settles in the discrete
   // loop within 125 us but, counted from the true switch with the
   // detector's latency, 0.8 us late in the switched loop: it is designed

@@ -171,7 +171,13 @@ TEST(DesignControlRates, TheLogRateDividesTheControlRateAndIsAtLeastTheOneWanted
 }
 
 TEST(DesignSpecEdges, AnArcFloorAtOrAboveTheReignitionCurrentIsAMissNotACrash) {
+  // Under the sanitizers the floor at the re-ignition current alone: the
+  // one above it takes the same path.
+#if defined(GMAW_SANITIZER_BUILD)
+  for (const double floor_A : {250.0}) {
+#else
   for (const double floor_A : {250.0, 300.0}) {
+#endif
     ControlSpec spec = ReadControlSpec(kData + "spec-paper.json");
     spec.floor_current_A = floor_A;  // the run re-ignites at 250 A
     ControllerDesignOptions options = QuickDesign();
