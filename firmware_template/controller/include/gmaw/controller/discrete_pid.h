@@ -105,6 +105,26 @@ class DiscretePid {
     previous_error_A_ = error_A;
   }
 
+  // New coefficients, bumplessly (a gain schedule's change: gain_schedule.h).
+  // The next step at the same error, e_k = e_k-1, would give
+  //
+  //   v_old = Kp_old e + I + b_i,old e + a_d,old D
+  //   v_new = Kp_new e + I + b_i,new e + a_d,new D
+  //
+  // so the integral takes up the change of the proportional term at the
+  // last error and of the derivative's decay of its state,
+  //
+  //   I += (Kp_old - Kp_new) e_k-1 + (a_d,old - a_d,new) D_k-1
+  //
+  // and the derivative state D (a voltage) is kept: the next output at the
+  // same error then differs from the old coefficients' only by
+  // (b_i,new - b_i,old) e_k-1 (and a rounding). No division, O(1).
+  void SetCoefficients(const PidCoefficients& coefficients) {
+    integral_V_ = integral_V_ + (c_.Kp - coefficients.Kp) * previous_error_A_ +
+                  (c_.a_d - coefficients.a_d) * derivative_V_;
+    c_ = coefficients;
+  }
+
   // One sample: the error e_k = i_ref - i in amperes, E_W,k in volts.
   float Step(float error_A) {
     const float p = c_.Kp * error_A;

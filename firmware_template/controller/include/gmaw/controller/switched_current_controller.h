@@ -24,6 +24,7 @@
 
 #include "gmaw/controller/controller_config.h"
 #include "gmaw/controller/discrete_pid.h"
+#include "gmaw/controller/gain_schedule.h"
 #include "gmaw/controller/phase_detector.h"
 #include "gmaw/controller/ramp_reference.h"
 
@@ -68,6 +69,19 @@ class SwitchedCurrentController {
     reference_A_ = reference_.Step();
     e_w_V_ = pid_[active_].Step(reference_A_ - i_w_A);
     return e_w_V_;
+  }
+
+  // A gain schedule's new gains (gain_schedule.h), between two steps: both
+  // PIDs take their coefficients bumplessly (DiscretePid::SetCoefficients);
+  // the ramps and the floor take effect at the next phase change, so the
+  // running phase's reference goes on as it began. O(1): a few dozen
+  // loads and stores, no search.
+  void SetGains(const ScheduledGains& gains) {
+    config_.short_circuit = gains.short_circuit;
+    config_.arc = gains.arc;
+    config_.arc_floor_current_A = gains.arc_floor_current_A;
+    pid_[kShortCircuitIndex].SetCoefficients(gains.short_circuit.pid);
+    pid_[kArcIndex].SetCoefficients(gains.arc.pid);
   }
 
   ControlPhase phase() const { return detector_.phase(); }
