@@ -31,14 +31,61 @@ AdcScaling ReadChannel(const JsonNode& node, std::string_view per_count_key, dou
   return channel;
 }
 
+SetPointInput ReadSetPointInput(const JsonNode& node, double control_rate_Hz) {
+  const MachineRanges& r = kMachineRanges;
+  RejectUnknownKeys(node, {"adc_channel", "pin", "per_count", "offset_counts", "sample_rate_Hz",
+                           "time_constant_s", "deadband"});
+  SetPointInput input;
+  input.adc_channel = static_cast<int>(
+      node.At("adc_channel").IntegerIn(r.set_point_channel_min, r.set_point_channel_max));
+  const JsonNode pin = node.At("pin");
+  input.pin = pin.String();
+  if (input.pin != AdcChannelPin(input.adc_channel)) {
+    pin.Fail("\"" + input.pin + "\" is not the pin of ADC1's channel " +
+             std::to_string(input.adc_channel) + ", which is " + AdcChannelPin(input.adc_channel));
+  }
+  input.per_count = NumberInRange(node.At("per_count"), r.set_point_per_count_min,
+                                  r.set_point_per_count_max, "");
+  if (const auto offset = node.Find("offset_counts")) {
+    input.offset_counts = NumberInRange(*offset, 0, r.offset_max_counts, "counts");
+  }
+  const JsonNode rate = node.At("sample_rate_Hz");
+  input.sample_rate_Hz =
+      NumberInRange(rate, r.set_point_rate_min_Hz, r.set_point_rate_max_Hz, "Hz");
+  const double periods = control_rate_Hz / input.sample_rate_Hz;
+  if (std::fabs(periods - std::round(periods)) > 1e-9 * periods || std::round(periods) < 1) {
+    rate.Fail(Format("%g Hz must divide control_rate_Hz = %g Hz: the main loop reads the input "
+                     "once every so many control periods",
+                     input.sample_rate_Hz, control_rate_Hz));
+  }
+  input.time_constant_s =
+      NumberInRange(node.At("time_constant_s"), 0, r.set_point_time_constant_max_s, "s");
+  const JsonNode deadband = node.At("deadband");
+  input.deadband = NumberInRange(deadband, 0, r.set_point_deadband_max, "");
+  const double full_scale = (r.adc_full_scale_counts - input.offset_counts) * input.per_count;
+  if (!(input.deadband < full_scale)) {
+    deadband.Fail(Format("%g is not below the input's full scale, %g ((4095 - %g counts) x %g "
+                         "per count): the set-point could never move",
+                         input.deadband, full_scale, input.offset_counts, input.per_count));
+  }
+  return input;
+}
+
 }  // namespace
+
+std::string AdcChannelPin(int channel) {
+  if (channel >= 0 && channel <= 7) return "PA" + std::to_string(channel);
+  if (channel >= 8 && channel <= 9) return "PB" + std::to_string(channel - 8);
+  if (channel >= 10 && channel <= 15) return "PC" + std::to_string(channel - 10);
+  return {};
+}
 
 MachineDescription ReadMachineDescription(const JsonNode& root) {
   const MachineRanges& r = kMachineRanges;
   const CircuitModelRanges& m = kCircuitModelRanges;
   root.RequireSchema("gmaw-machine/1");
   RejectUnknownKeys(root, {"schema", "description", "name", "source", "converter",
-                           "control_rate_Hz", "adc", "trips"});
+                           "control_rate_Hz", "adc", "trips", "set_point_input"});
   MachineDescription machine;
   machine.name = root.At("name").String();
 
@@ -108,6 +155,10 @@ MachineDescription ReadMachineDescription(const JsonNode& root) {
                      machine.overcurrent_trip_A, full_scale_A, machine.i_w.offset_counts,
                      machine.i_w.per_count));
   }
+  if (const auto input = root.Find("set_point_input")) {
+    machine.set_point_input = ReadSetPointInput(*input, machine.control_rate_Hz);
+    machine.set_point_input_given = true;
+  }
   return machine;
 }
 
@@ -161,19 +212,35 @@ std::string MachineDescriptionJson(const MachineDescription& machine,
                  {"u_arc", {{"V_per_count", machine.u_arc.per_count},
                             {"offset_counts", machine.u_arc.offset_counts}}}};
   json["trips"] = {{"overcurrent_A", machine.overcurrent_trip_A}};
+  if (machine.set_point_input_given) {
+    const SetPointInput& s = machine.set_point_input;
+    json["set_point_input"] = {{"adc_channel", s.adc_channel},
+                               {"pin", s.pin},
+                               {"per_count", s.per_count},
+                               {"offset_counts", s.offset_counts},
+                               {"sample_rate_Hz", s.sample_rate_Hz},
+                               {"time_constant_s", s.time_constant_s},
+                               {"deadband", s.deadband}};
+  }
   return json.dump(2) + "\n";
 }
 
 std::string ExampleMachineJson() {
+  MachineDescription machine = TemplateMachine();
+  machine.set_point_input_given = true;  // the default, shown
   return MachineDescriptionJson(
-      TemplateMachine(),
+      machine,
       "gmaw-machine/1, the welding machine (docs/INTERFACES.md). name: for the report and the "
       "firmware header. source: L_H and RL_ohm of the source with its cable, the values "
       "gmaw-ident holds known. converter: E_W = full_duty_e_w_V x duty, duty within "
       "duty_limits; pwm_rate_Hz a whole multiple of control_rate_Hz (the controller steps "
       "once every so many PWM periods). adc: physical value = (counts - offset_counts) x "
       "A_per_count or V_per_count, 12-bit converters. trips: the measured current that forces "
-      "the safe state, below the current ADC's full scale.");
+      "the safe state, below the current ADC's full scale. set_point_input (optional, this default "
+      "when absent): the operator's potentiometer on ADC1's regular channel adc_channel at pin, "
+      "set_point = (counts - offset_counts) x per_count in the gain schedule's unit, read "
+      "sample_rate_Hz times a second, filtered with time_constant_s and followed beyond "
+      "deadband.");
 }
 
 }  // namespace gmaw

@@ -34,6 +34,42 @@ struct AdcScaling {
   double offset_counts = 0;   // counts at zero
 };
 
+// The operator's set-point input (machine.json's optional
+// "set_point_input"): a potentiometer on one of ADC1's regular channels,
+// converted by software start in the firmware's main loop every
+// control_rate_Hz / sample_rate_Hz control periods,
+//
+//   set_point = (counts - offset_counts) x per_count      (12-bit ADC)
+//
+// in the gain schedule's unit (m/min or V), then filtered by the first-order
+// lag of time_constant_s and followed only beyond the deadband
+// (gmaw/controller/gain_schedule.h's SetPointFilter). adc_channel 2 to 15
+// (0 and 1 are I_W's and U_arc's), on its pin of ADC123 (IN2..IN7 on
+// PA2..PA7, IN8, IN9 on PB0, PB1, IN10..IN15 on PC0..PC5), named in
+// "pin" so that the wiring is stated where it is set.
+struct SetPointInput {
+  int adc_channel = 3;
+  std::string pin = "PA3";
+  double per_count = 0.0036630037;  // 15 m/min over 4095 counts
+  double offset_counts = 0;
+  double sample_rate_Hz = 1000;
+  double time_constant_s = 0.02;
+  double deadband = 0.02;  // in the set-point's unit
+
+  // The firmware's reading period in control periods (a whole number).
+  std::uint32_t control_periods_per_reading(double control_rate_Hz) const {
+    return static_cast<std::uint32_t>(std::llround(control_rate_Hz / sample_rate_Hz));
+  }
+  // The filter's a = T_s / (tau + T_s), T_s the reading period.
+  double filter_a(double control_rate_Hz) const {
+    const double T_s = control_periods_per_reading(control_rate_Hz) / control_rate_Hz;
+    return T_s / (time_constant_s + T_s);
+  }
+};
+
+// The ADC1 pin of a regular channel 0..15 ("PA3"); empty beyond.
+std::string AdcChannelPin(int channel);
+
 struct MachineDescription {
   std::string name;
   SourceParameters source;                 // L_H, RL_ohm of the source and its cable
@@ -48,6 +84,10 @@ struct MachineDescription {
   AdcScaling i_w{0.15, 0};                 // A per count
   AdcScaling u_arc{0.02, 0};               // V per count
   double overcurrent_trip_A = 550.0;       // measured |i_W| that forces the safe state
+  // The set-point input: the default above unless machine.json has
+  // "set_point_input" (set_point_input_given: written back only then).
+  SetPointInput set_point_input;
+  bool set_point_input_given = false;
 
   double e_w_min_V() const { return full_duty_e_w_V * duty_min; }
   double e_w_max_V() const { return full_duty_e_w_V * duty_max; }
@@ -82,7 +122,11 @@ struct MachineDescription {
 //   asked (the rounding is at most 0.3 %, at 500 kHz);
 //   A_per_count [1e-3, 10] A;
 //   V_per_count [1e-4, 1] V; offsets [0, 4095] counts;
-//   overcurrent_trip_A [1, 5000] A, within the current ADC's full scale.
+//   overcurrent_trip_A [1, 5000] A, within the current ADC's full scale;
+//   set_point_input: adc_channel [2, 15] on its pin, per_count [1e-6, 1],
+//   offset_counts [0, 4095], sample_rate_Hz [1, 10e3] Hz and the control
+//   rate a whole multiple of it, time_constant_s [0, 10] s, deadband
+//   [0, 1e3] and below the input's full scale.
 struct MachineRanges {
   double full_duty_min_V = 1.0, full_duty_max_V = 1000.0;
   double control_rate_min_Hz = 10e3, control_rate_max_Hz = 200e3;
@@ -94,6 +138,11 @@ struct MachineRanges {
   double offset_max_counts = 4095;
   double trip_min_A = 1.0, trip_max_A = 5000.0;
   int adc_full_scale_counts = 4095;  // 12 bits
+  int set_point_channel_min = 2, set_point_channel_max = 15;
+  double set_point_per_count_min = 1e-6, set_point_per_count_max = 1.0;
+  double set_point_rate_min_Hz = 1.0, set_point_rate_max_Hz = 10e3;
+  double set_point_time_constant_max_s = 10.0;
+  double set_point_deadband_max = 1e3;
 };
 inline constexpr MachineRanges kMachineRanges{};
 
