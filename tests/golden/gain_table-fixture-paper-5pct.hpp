@@ -25,10 +25,14 @@
 //   converter duty in [0, 0.5]
 //   i_W = (counts - 0) x 0.15 A, U_arc = (counts - 0) x 0.02 V
 //   overcurrent trip at 550 A
+//
+// The gain schedule: none: the one table above at every set-point (kSchedule holds it as its one point).
+// The set-point input: ADC1 channel 3 on PA3, set_point = (counts - 0) x 0.003663, read every 100 control periods (1000 Hz), filtered with tau = 0.02 s (a = 0.047619), deadband 0.02 (the template's default).
 
 #include <cstdint>
 
 #include "gmaw/controller/controller_config.h"
+#include "gmaw/controller/gain_schedule.h"
 #include "gmaw/controller/prbs_excitation.h"
 
 namespace gmaw::fw::gain_table {
@@ -91,6 +95,54 @@ inline constexpr controller::ControllerConfig kControllerConfig = {
                  .max_short_circuit_samples = 2000u,
                  .trip_current_A = 0x1.9p+9f},
 };
+
+// The gain schedule over the welding procedure's set-point
+// (gmaw/controller/gain_schedule.h): the grid points' PIDs, ramps and arc
+// floors, every other number of kControllerConfig shared. Unscheduled
+// (kScheduled false): the one point of kControllerConfig, set_point 0,
+// and the firmware never reads the set-point input.
+inline constexpr bool kScheduled = false;
+inline constexpr char kScheduleVariable[] = "";
+inline constexpr char kScheduleUnit[] = "";
+inline constexpr std::uint32_t kScheduleSize = 1;
+inline constexpr controller::ScheduledGains kSchedule[] = {
+    {.set_point = 0x0p+0f,
+     .short_circuit = {.pid = {.Kp = 0x1.1p+2f,
+                               .b_i = 0x1.ba638ap-8f,
+                               .a_d = 0x1.d7dfe6p-1f,
+                               .b_d = 0x1.395aaep+5f},
+                       .ramp_A_per_sample = 0x1.333334p-1f},
+     .arc = {.pid = {.Kp = 0x1.8cccccp+0f,
+                     .b_i = 0x1.cacfaap-7f,
+                     .a_d = 0x1.e21c66p-1f,
+                     .b_d = 0x1.d30b82p+3f},
+             .ramp_A_per_sample = -0x1.99999ap-3f},
+     .arc_floor_current_A = 0x1.04p+7f},
+};
+static_assert(sizeof(kSchedule) / sizeof(kSchedule[0]) == kScheduleSize &&
+                  controller::ScheduleIsValid(kSchedule, kScheduleSize),
+              "gain table: the schedule's set-points are not ascending or a point's gains are out of range");
+
+// The set-point input (machine.json's set_point_input): the operator's
+// potentiometer on ADC1's regular channel kSetPointAdcChannel at GPIO port
+// kSetPointGpioPort (0 = A, 1 = B, 2 = C), pin kSetPointGpioPin;
+// set_point = (counts - kSetPointOffset_counts) x kSetPointPerCount, read
+// every kSetPointReadingPeriods control periods, filtered and deadbanded.
+inline constexpr std::uint32_t kSetPointAdcChannel = 3u;
+inline constexpr char kSetPointPin[] = "PA3";
+inline constexpr std::uint32_t kSetPointGpioPort = 0u;
+inline constexpr std::uint32_t kSetPointGpioPin = 3u;
+inline constexpr float kSetPointPerCount = 0x1.e01e02p-9f;
+inline constexpr float kSetPointOffset_counts = 0x0p+0f;
+inline constexpr std::uint32_t kSetPointReadingPeriods = 100u;
+inline constexpr controller::SetPointFilterConfig kSetPointFilter = {
+    .a = 0x1.861862p-5f,
+    .deadband = 0x1.47ae14p-6f,
+};
+static_assert(controller::SetPointFilterConfigIsValid(kSetPointFilter) &&
+                  kSetPointReadingPeriods >= 1 && kSetPointAdcChannel >= 2 &&
+                  kSetPointAdcChannel <= 15 && kSetPointGpioPort <= 2 && kSetPointGpioPin <= 15,
+              "gain table: the set-point input's channel, pin or filter is out of range");
 
 // The excitation build: off (the controller runs).
 inline constexpr bool kExcitationBuild = false;

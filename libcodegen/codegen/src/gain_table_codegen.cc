@@ -134,6 +134,13 @@ CodegenSummary GenerateGainTable(const CodegenOptions& options) {
                       "; no gain table written (run gmaw-design again)";
     return summary;
   }
+  if (source.schedule && !source.schedule->meets_spec && !options.allow_miss) {
+    summary.status = CodegenStatus::kRefused;
+    summary.message = options.design_path + ": the gain schedule misses its spec: " +
+                      source.schedule->miss +
+                      "; no gain table written (--allow-miss writes it anyway)";
+    return summary;
+  }
   if (!source.meets_spec && !options.allow_miss) {
     summary.status = CodegenStatus::kRefused;
     summary.message = options.design_path +

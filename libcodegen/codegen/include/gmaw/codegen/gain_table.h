@@ -16,8 +16,22 @@
 //                     is made again from them (MakeControllerConfig, the
 //                     design's own code) and must equal $.controller number
 //                     for number, or the design is refused
+//   $.schedule        the gain schedule, when the design has one
+//                     (docs/drafts/set_points_contract.md, "design.json"):
+//                     its variable and unit, and every grid point's
+//                     set_point, gains ($.schedule.points[i].short_circuit.
+//                     gains, .arc.gains), controller (exact, as
+//                     $.controller), meets_spec and message; the checks
+//                     between the points ($.schedule.between[i]) and along
+//                     the ramp ($.schedule.ramp) by their meets_spec.
+//                     Each point's controller must be what its gains make
+//                     under the spec, and equal $.controller outside the
+//                     scheduled fields (the phases' PIDs and ramps, the
+//                     arc floor), or the design is refused with the JSON
+//                     path (InputError, exit 2); the grid must be strictly
+//                     ascending, of 1 to 16 points (ScheduleIsValid)
 // and the design file's own sha256. Unknown keys are refused
-// (RejectUnknownDesignKeys).
+// (RejectUnknownDesignKeys; in $.schedule and its points, the contract's).
 //
 // Every float goes into the header as a hexadecimal literal
 // (ExactFloatLiteral), so the firmware runs the very bits the design
@@ -26,14 +40,28 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "gmaw/codegen/template_renderer.h"
 #include "gmaw/design/controller_config.h"
+#include "gmaw/controller/gain_schedule.h"
 #include "gmaw/controller/prbs_excitation.h"
 #include "gmaw/sim/excitation.h"
 #include "gmaw/model/machine.h"
 
 namespace gmaw {
+
+// design.json's $.schedule, as the firmware runs it.
+struct GainScheduleSource {
+  std::string variable;  // "wire_feed_speed" or "voltage"
+  std::string unit;      // "m/min" or "V"
+  std::vector<controller::ScheduledGains> points;  // ascending set-points
+  bool meets_spec = false;  // $.schedule.meets_spec
+  // When !meets_spec: what misses, naming the point or the check
+  // ("$.schedule.points[1] at 7 m/min: ...", "$.schedule.between[2] at
+  // 8.5 m/min (7 to 10): the arc misses", "$.schedule.ramp: ...").
+  std::string miss;
+};
 
 // What the header is generated from.
 struct GainTableSource {
@@ -53,7 +81,13 @@ struct GainTableSource {
   // applies this PRBS open loop, its controller off, instead of
   // controlling (prbs_excitation.h). Empty: the controller runs.
   std::optional<controller::PrbsExcitationConfig> excitation;
+  // $.schedule; empty: an unscheduled design.
+  std::optional<GainScheduleSource> schedule;
 };
+
+// The grid the firmware's kSchedule holds: the schedule's points, or for
+// an unscheduled design the one point (set_point 0) of $.controller.
+std::vector<controller::ScheduledGains> ScheduledPoints(const GainTableSource& source);
 
 // The experiment gmaw-sim's "prbs" excitation runs with `options` at
 // `control_rate_Hz` from `seed`, over `duration_s`, as the firmware's
@@ -79,7 +113,14 @@ std::string GainTableRefusal(const GainTableSource& source, const MachineDescrip
 
 // The placeholders' values: exact literals (sample_time_s, duty_max,
 // short_circuit_Kp, detector_gradient_a, ...), the same values in decimal
-// for the header's comments (*_decimal), provenance and version strings.
+// for the header's comments (*_decimal), provenance and version strings;
+// the schedule (scheduled, schedule_variable, schedule_unit,
+// schedule_size, schedule_points: kSchedule's initialisers,
+// schedule_description) and the machine's set-point input
+// (set_point_adc_channel, set_point_pin, set_point_gpio_port,
+// set_point_gpio_pin, set_point_per_count, set_point_offset_counts,
+// set_point_reading_periods, set_point_filter_a, set_point_deadband,
+// set_point_description).
 TemplateValues GainTableValues(const GainTableSource& source, const MachineDescription& machine,
                                const std::string& tool_version);
 
