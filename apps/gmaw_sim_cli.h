@@ -13,6 +13,10 @@
 // With --process physical the plant is the physical process of P.json
 // (physical_process.h; its defaults without --physical) instead of M.json's
 // circuit, in open and in closed loop; the transfer options do not apply.
+// --set-point "6.5 m/min" writes `# set_point: 6.5 m/min` into the log (and
+// the set-point into the truth) and, open loop on a model with
+// "operating_points", simulates the family at that set-point; without it,
+// a family's top-level model is simulated.
 
 #include <cstdint>
 #include <iostream>
@@ -22,6 +26,8 @@
 
 #include "gmaw/design/closed_loop_simulation.h"
 #include "gmaw/core/errors.h"
+#include "gmaw/model/operating_points.h"
+#include "gmaw/model/set_point.h"
 #include "gmaw/sim/physical_process.h"
 #include "gmaw/sim/process_simulator.h"
 
@@ -38,6 +44,7 @@ struct SimToolOptions {
   // simulation.excitation.e_w_V.
   ProcessSimulationOptions simulation;
   bool rate_given = false;  // --rate-Hz on the command line
+  std::string set_point;    // --set-point "6.5 m/min" (ParseSetPoint), or empty
 };
 
 inline void AddSimOptions(CLI::App& app, SimToolOptions& options) {
@@ -94,6 +101,10 @@ inline void AddSimOptions(CLI::App& app, SimToolOptions& options) {
       ->check(CLI::PositiveNumber)
       ->each([&options](const std::string&) { options.rate_given = true; });
   app.add_option("--seed", sim.seed, "seed of the transfer, noise and PRBS draws");
+  app.add_option("--set-point", options.set_point,
+                 "the welding procedure's set-point, \"6.5 m/min\" or \"21.5 V\": written "
+                 "into the log and the truth; with a model that has \"operating_points\", "
+                 "the family's model at it is simulated");
   app.add_option("--truth", options.truth_path,
                  "also write the truth (gmaw-truth/1): parameters, seed, switching instants");
   app.add_option("-o,--output", options.output_path, "the weld log (CSV)")->required();
@@ -182,6 +193,17 @@ inline int RunClosedLoopSim(const SimToolOptions& options) {
   const bool physical = options.process == "physical";
   const ProcessSimulationOptions& sim = options.simulation;
   ClosedLoopOptions closed;
+  if (sim.set_point) {
+    // The closed loop simulates the model file's top-level model: a
+    // family's model at another set-point would be silently replaced.
+    if (!physical && ReadModelFamily(options.model_path)) {
+      throw InputError("options: --set-point with --design on a model with "
+                       "\"operating_points\" (" + options.model_path +
+                       "): the closed loop simulates one model; give the family's model at "
+                       "the set-point as its own file");
+    }
+    closed.metadata.emplace_back("set_point", FormatSetPoint(*sim.set_point));
+  }
   closed.duration_s = sim.duration_s;
   closed.seed = sim.seed;
   closed.transfer = sim.transfer;
@@ -213,7 +235,10 @@ inline int RunClosedLoopSim(const SimToolOptions& options) {
 
 // Open loop: the one call into the library; --design branches to the
 // closed loop.
-inline int RunSim(const SimToolOptions& options) {
+inline int RunSim(SimToolOptions options) {
+  if (!options.set_point.empty()) {
+    options.simulation.set_point = ParseSetPoint(options.set_point, "options: --set-point");
+  }
   const bool physical = options.process == "physical";
   if (physical && !options.model_path.empty()) {
     throw InputError("options: --model is the circuit's; --process physical takes --physical");

@@ -280,6 +280,27 @@ TEST(ModelFamilyJson, RefusesNamingTheJsonPath) {
               HasSubstr("$.operating_points.points: expected at least 2"));
 }
 
+TEST(ModelFamilyJson, ReadsTheSampleProcedureWithThePapersModelAtItsCentre) {
+  const std::optional<ModelFamily> family =
+      ReadModelFamily(GMAW_SOURCE_DIR "/data/procedure-family.json");
+  ASSERT_TRUE(family.has_value());
+  EXPECT_EQ(family->min_set_point(), 4.0);
+  EXPECT_EQ(family->max_set_point(), 10.0);
+  const CircuitModel centre = family->At(7);
+  EXPECT_EQ(centre.known.L_H, 1.8e-4);
+  EXPECT_EQ(centre.short_circuit.C_F, 2.0);
+  EXPECT_EQ(centre.arc.R_arc_ohm, 0.088);
+  EXPECT_EQ(centre.arc.E_ac_V, 11.0);
+  // E_ac rises by 3 V and R_arc by 30 % of its centre value over the range.
+  constexpr double kHornerRounding = 1e-14;
+  EXPECT_NEAR(family->At(10).arc.E_ac_V - family->At(4).arc.E_ac_V, 3.0, kHornerRounding * 12);
+  EXPECT_NEAR(family->At(10).arc.R_arc_ohm - family->At(4).arc.R_arc_ohm, 0.3 * 0.088,
+              kHornerRounding);
+  EXPECT_EQ(family->parameters[kOpRarc].degree, 2);
+  EXPECT_TRUE(family->short_circuit_shared.shared);
+  EXPECT_FALSE(family->arc_shared.shared);
+}
+
 TEST(ModelFamilyJson, ReadsNoFamilyFromAModelWithout) {
   EXPECT_EQ(ReadModelFamily(GMAW_SOURCE_DIR "/data/model-paper.json"), std::nullopt);
 }

@@ -533,7 +533,8 @@ ModelFamily ModelFamilyFromJson(const JsonNode& node, const SourceParameters& kn
         e.value = NumberInRange(parameters.At(kParameterNames[i]), range.lo, range.hi,
                                 range.unit);
         SetFamilyParameterValue(point.model, i, e.value);
-        e.std_error = std_error.At(kParameterNames[i]).PositiveNumber();
+        // 0: a hand-written family's exact value (FitModelFamily needs > 0).
+        e.std_error = std_error.At(kParameterNames[i]).NonNegativeNumber();
         const JsonNode interval = ci95.At(kParameterNames[i]);
         if (interval.ArraySize() != 2) interval.Fail("expected [low, high]");
         e.ci95_low = interval.At(std::size_t{0}).Number();

@@ -435,6 +435,7 @@ PhysicalSimulation SimulatePhysicalProcess(const PhysicalProcessParameters& para
                   {"excitation", ExcitationKindName(options.excitation.kind)},
                   {"e_w_V", Shortest(options.excitation.e_w_V)}};
   log.metadata.insert(log.metadata.end(), options.metadata.begin(), options.metadata.end());
+  if (options.set_point) log.metadata.emplace_back("set_point", FormatSetPoint(*options.set_point));
   log.time_s.clear();
   log.e_w_V.resize(n);
   log.i_w_A.resize(n);
@@ -478,6 +479,7 @@ nlohmann::ordered_json PhysicalTruthToJson(const PhysicalProcessParameters& para
   nlohmann::ordered_json json;
   json["schema"] = "gmaw-physical-truth/1";
   json["process"] = PhysicalProcessToJson(parameters);
+  if (options.set_point) json["set_point"] = SetPointToJson(*options.set_point);
   json["seed"] = options.seed;
   json["duration_s"] = options.duration_s;
   json["samples"] = simulation.log.size();

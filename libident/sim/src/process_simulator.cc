@@ -10,6 +10,7 @@
 #include "gmaw/core/file_io.h"
 #include "gmaw/core/output_files.h"
 #include "gmaw/core/json_file.h"
+#include "gmaw/model/operating_points.h"
 #include "gmaw/model/switched_plant.h"
 
 namespace gmaw {
@@ -115,6 +116,7 @@ void SimulateProcess(const CircuitModel& model,
       {"e_w_V", Shortest(options.excitation.e_w_V)}};
   log.metadata.insert(log.metadata.end(), options.metadata.begin(),
                       options.metadata.end());
+  if (options.set_point) log.metadata.emplace_back("set_point", FormatSetPoint(*options.set_point));
   log.time_s.clear();
   log.e_w_V.resize(n);
   log.i_w_A.resize(n);
@@ -230,6 +232,7 @@ nlohmann::ordered_json ProcessTruthToJson(const ProcessTruth& truth) {
       {"arc",
        {{"parameters",
          {{"R_arc_ohm", m.arc.R_arc_ohm}, {"E_ac_V", m.arc.E_ac_V}}}}}};
+  if (o.set_point) json["set_point"] = SetPointToJson(*o.set_point);
   json["seed"] = o.seed;
   json["duration_s"] = o.duration_s;
   json["samples"] = truth.samples;
@@ -255,6 +258,30 @@ nlohmann::ordered_json ProcessTruthToJson(const ProcessTruth& truth) {
   return json;
 }
 
+nlohmann::ordered_json SetPointToJson(const SetPoint& set_point) {
+  return {{"value", set_point.value},
+          {"unit", SetPointUnit(set_point.variable)},
+          {"variable", SetPointVariableKey(set_point.variable)}};
+}
+
+CircuitModel ReadModelAtSetPoint(const std::string& model_path,
+                                 const std::optional<SetPoint>& set_point) {
+  if (!set_point) return ReadCircuitModel(model_path);
+  const std::optional<ModelFamily> family = ReadModelFamily(model_path);
+  if (!family) return ReadCircuitModel(model_path);
+  if (family->variable != set_point->variable) {
+    throw InputError(model_path + ": the family's set-point is " +
+                     SetPointVariableKey(family->variable) + " in " +
+                     SetPointUnit(family->variable) + ", not " +
+                     FormatSetPoint(*set_point));
+  }
+  try {
+    return family->At(set_point->value);
+  } catch (const std::out_of_range& error) {
+    throw InputError(model_path + ": $.operating_points: " + error.what());
+  }
+}
+
 void WriteProcessTruth(const std::string& path, const ProcessTruth& truth) {
   WriteFileAtomically(path, DumpJson(ProcessTruthToJson(truth)));
 }
@@ -267,7 +294,7 @@ ProcessSimulation SimulateProcessToFiles(const std::string& model_path,
   OutputFiles outputs({model_path});
   outputs.Declare(log_path);
   if (!truth_path.empty()) outputs.Declare(truth_path);
-  const CircuitModel model = ReadCircuitModel(model_path);
+  const CircuitModel model = ReadModelAtSetPoint(model_path, options.set_point);
   ProcessSimulationOptions with_source = options;
   with_source.metadata.emplace_back("model_sha256", Sha256OfFile(model_path));
   ProcessSimulation simulation = SimulateProcess(model, with_source);

@@ -154,7 +154,10 @@ ModelFamily FitModelFamily(SetPointVariable variable, const SourceParameters& kn
 nlohmann::ordered_json ModelFamilyToJson(const ModelFamily& family);
 // Reads it back (every key above; the known values from the model's
 // "known"). Throws InputError with the JSON path of anything missing,
-// malformed, out of kCircuitModelRanges, or unknown.
+// malformed, out of kCircuitModelRanges (a point's value, or a family's
+// anywhere over the range), or unknown. A point's std_error may be 0 and a
+// test's statistics null: a hand-written family of exact values
+// (data/procedure-family.json).
 ModelFamily ModelFamilyFromJson(const JsonNode& operating_points, const SourceParameters& known);
 // The family of a gmaw-model/1 file, or nullopt when it has no
 // "operating_points". Throws InputError as above, naming the file.

@@ -25,6 +25,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@
 
 #include "gmaw/sim/acquisition.h"
 #include "gmaw/model/circuit_model.h"
+#include "gmaw/model/set_point.h"
 #include "gmaw/sim/excitation.h"
 #include "gmaw/sim/metal_transfer.h"
 #include "gmaw/sim/weld_plant.h"
@@ -54,6 +56,11 @@ struct ProcessSimulationOptions {
   // Extra `# key: value` lines for the log (the tool adds the model
   // file's sha256).
   std::vector<std::pair<std::string, std::string>> metadata;
+  // The welding procedure's set-point the weld is at: written into the
+  // log's metadata (`# set_point: 6.5 m/min`, after the lines above) and
+  // the truth ("set_point"); SimulateProcessToFiles also takes the model
+  // of a family file at it (operating_points.h).
+  std::optional<SetPoint> set_point;
 
   // Throws std::invalid_argument naming the value unless duration_s > 0
   // gives at least two samples, and every part is valid.
@@ -92,6 +99,8 @@ void SimulateProcess(const CircuitModel& model,
 //   { "schema", "model": { "known": {L_H, RL_ohm},
 //                          "short_circuit": {"parameters": {R1_ohm, R2_ohm, C_F}},
 //                          "arc": {"parameters": {R_arc_ohm, E_ac_V}} },
+//     "set_point": { "value": 6.5, "unit": "m/min", "variable": "wire_feed_speed" },
+//        (only when the options have one)
 //     "seed", "duration_s", "samples", "initial_phase": "arc",
 //     "initial_current_A",
 //     "excitation": { "kind", "e_w_V", ... },
@@ -109,12 +118,26 @@ void WriteProcessTruth(const std::string& path, const ProcessTruth& truth);
 // `model_path`, simulates, and writes the log to `log_path` and, unless
 // `truth_path` is empty, the truth to `truth_path`. Both are formatted
 // before either is written, and each is written atomically. The log's
-// metadata carries the model file's sha256. Throws InputError for an
-// unreadable model or an unwritable output.
+// metadata carries the model file's sha256. With `options.set_point` and a
+// file that has "operating_points", the model simulated is the family's at
+// that set-point (ModelFamily::At); without either, the file's top-level
+// model. Throws InputError for an unreadable model, an unwritable output,
+// or a set-point outside the family's range or in another variable (the
+// file and the range named).
 ProcessSimulation SimulateProcessToFiles(const std::string& model_path,
                                          const ProcessSimulationOptions& options,
                                          const std::string& log_path,
                                          const std::string& truth_path);
+
+// The model `model_path` gives at `set_point` (see SimulateProcessToFiles):
+// the family's at the set-point when the file has "operating_points", else
+// the file's top-level model.
+CircuitModel ReadModelAtSetPoint(const std::string& model_path,
+                                 const std::optional<SetPoint>& set_point);
+
+// {"value", "unit", "variable"}: a set-point as the truth and model.json
+// record it.
+nlohmann::ordered_json SetPointToJson(const SetPoint& set_point);
 
 // The seed of stream `stream` derived from `seed` (SplitMix64).
 std::uint64_t StreamSeed(std::uint64_t seed, std::uint64_t stream);
