@@ -4,9 +4,12 @@
 //            [--fit current+voltage] [--initial-current measured] [--quiet]
 //            [--columns ...] [--units ...] [--rate-Hz R] [--e-w-V V]
 //            [--accept-poor-fit] [--threshold-V 14.4]
+//            [--set-point "6.5 m/min"] [--set-point "LOG=6.5 m/min"]...
 //
 // Identifies both phases of the switched circuit from the weld logs
-// (identification_run.h) and writes model.json (gmaw-model/1).
+// (identification_run.h) and writes model.json (gmaw-model/1); logs at
+// several set-points give each operating point's model and the family
+// between them (operating_point_identification.h).
 
 #include <unistd.h>
 
@@ -34,6 +37,7 @@ struct IdentToolOptions {
   double e_w_V = std::numeric_limits<double>::quiet_NaN();  // --e-w-V
   bool accept_poor_fit = false;
   bool quiet = false;
+  std::vector<std::string> set_points;  // --set-point, as given
   IdentificationOptions identification;
 };
 
@@ -105,6 +109,10 @@ inline void AddIdentOptions(CLI::App& app, IdentToolOptions& options) {
   app.add_flag("--accept-poor-fit", options.accept_poor_fit,
                "write model.json even when the fit is unusable (exit 3 otherwise), with "
                "the verdict recorded in it");
+  app.add_option("--set-point", options.set_points,
+                 "the set-point of every log without a `# set_point:` line (\"6.5 m/min\", "
+                 "\"21.5 V\"), or of one log (\"LOG=6.5 m/min\"; repeatable); logs at several "
+                 "set-points give a family of models");
   app.add_flag("--quiet", options.quiet, "no progress and no summary");
 }
 
@@ -123,6 +131,7 @@ inline int RunIdent(const IdentToolOptions& options) {
   request.model_path = options.output_path;
   request.validate_paths = options.validate_paths;
   request.report_path = options.report_path;
+  request.set_points = options.set_points;
   if (!options.quiet && isatty(STDERR_FILENO)) {
     request.options.progress = [](const std::string& line) {
       std::cerr << "gmaw-ident: " << line << "\n";

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "gmaw/ident/identification_segment.h"
 #include "gmaw/core/number_text.h"
@@ -285,34 +286,14 @@ FigurePanel Autocorrelation(const PhaseIdentification& phase) {
   return panel;
 }
 
-}  // namespace
-
-HtmlReport IdentificationReport(const IdentificationResult& result,
-                                const std::vector<WeldLog>& logs,
-                                const IdentificationOptions& options) {
+void ModelAgainstLog(HtmlReport& report, const IdentificationResult& result,
+                     const std::vector<WeldLog>& logs, const IdentificationOptions& options,
+                     const std::string& where) {
   const ModelIdentification& id = result.identification;
-  HtmlReport report("gmaw-ident: the switched model identified from weld logs");
-  report.AddParagraph(
-      "Output-error identification of the paper's switched circuit (Problem 1): per "
-      "phase, the model simulated from E_W over every segment of every log, its "
-      "parameters and each segment's initial current fitted by Ceres, the uncertainty "
-      "from the Jacobian at the optimum with the noise variance from the residuals.");
-  std::vector<std::vector<std::string>> sources;
-  for (const IdentificationSource& s : id.sources) {
-    sources.push_back({s.path, std::to_string(s.samples), Num(s.rate_Hz / 1e3, "%.6g"),
-                       std::to_string(s.short_circuits), std::to_string(s.arcs)});
-  }
-  report.AddTable({"log", "samples", "rate (kHz)", "short circuits", "arcs"}, sources, "Logs");
-  report.AddParagraph("Known: L = " + Num(id.model.known.L_H * 1e6, "%.6g") + " uH, R_L = " +
-                      Num(id.model.known.RL_ohm, "%.6g") + " ohm. Both phases: MSE " +
-                      Num(id.mse_current_A2) + " A^2 (current), " + Num(id.mse_voltage_V2) +
-                      " V^2 (joint voltage); the paper reports 436.79 A^2 and 10.59 V^2 "
-                      "for its model on its experiment.");
-
   if (!logs.empty() && logs.front().size() > 1) {
     const WeldLog& log = logs.front();
     const SimulatedLog simulated = Simulate(result, logs, 0, options);
-    report.AddHeading("Model against the log");
+    report.AddHeading("Model against the log" + where);
     const double cycle_s =
         id.short_circuit.fit.mean_segment_duration_s + id.arc.fit.mean_segment_duration_s;
     const double duration_s = log.time_s.back() - log.time_s.front();
@@ -345,6 +326,169 @@ HtmlReport IdentificationReport(const IdentificationResult& result,
                        "residual over a cycle from a short circuit's onset)");
     }
   }
+}
+
+// The parameter's label with its unit, for a figure's axis.
+std::string ParameterAxis(int index) {
+  static const char* const kAxis[kFamilyParameterCount] = {
+      "R_{1} (ohm)", "R_{2} (ohm)", "C (F)", "R_{arc} (ohm)", "E_{ac} (V)"};
+  return kAxis[index];
+}
+
+// Points on the family's curve across its range, for the figures.
+constexpr int kFamilyCurvePoints = 61;
+
+// One parameter against the set-point: each point's estimate with its
+// 95 % interval, the family's curve and its 95 % band.
+Figure FamilyFigure(const ModelFamily& family, int index) {
+  const std::string unit = SetPointUnit(family.variable);
+  const std::string x_label = (family.variable == SetPointVariable::kWireFeedSpeed
+                                   ? "wire feed speed ("
+                                   : "voltage set-point (") + unit + ")";
+  const ParameterFamily& curve = family.parameters[index];
+  FigurePanel panel{std::string(FamilyParameterName(index)) + " across the procedure: family of degree " +
+                        std::to_string(curve.degree),
+                    x_label, ParameterAxis(index), {}, {}, {}, false, false, false, {}};
+  FigureSeries band{"family, 95 % band", {}, {},
+                    "filledcurves closed fc rgb '#90caf9' fs transparent solid 0.45 noborder"};
+  FigureSeries line{"family", {}, {}, "lines lw 2 lc rgb '#1565c0'"};
+  std::vector<double> lower;
+  for (int k = 0; k < kFamilyCurvePoints; ++k) {
+    const double s = family.min_set_point() +
+                     (family.max_set_point() - family.min_set_point()) * k / (kFamilyCurvePoints - 1);
+    const PointEstimate e = family.Estimate(index, s);
+    line.x.push_back(s);
+    line.y.push_back(e.value);
+    band.x.push_back(s);
+    band.y.push_back(e.ci95_high);
+    lower.push_back(e.ci95_low);
+  }
+  for (int k = kFamilyCurvePoints - 1; k >= 0; --k) {
+    band.x.push_back(line.x[static_cast<std::size_t>(k)]);
+    band.y.push_back(lower[static_cast<std::size_t>(k)]);
+  }
+  panel.series = {band, line};
+  FigureSeries points{"operating points, 95 % interval", {}, {}, "points pt 7 ps 0.9 lc rgb '#c62828'"};
+  for (const OperatingPoint& point : family.points) {
+    const PointEstimate& e = point.estimates[index];
+    points.x.push_back(point.set_point);
+    points.y.push_back(e.value);
+    panel.series.push_back({"", {point.set_point, point.set_point}, {e.ci95_low, e.ci95_high},
+                            "lines lw 1.5 lc rgb '#c62828'"});
+  }
+  panel.series.push_back(points);
+  const double margin = 0.05 * (family.max_set_point() - family.min_set_point());
+  panel.x_range = std::make_pair(family.min_set_point() - margin, family.max_set_point() + margin);
+  panel.commands.push_back("set key outside bottom center horizontal");
+  Figure figure;
+  figure.panels = {panel};
+  figure.panel_height_px = 300;
+  return figure;
+}
+
+std::vector<std::string> SharedRow(const char* phase, const SharedParametersTest& t) {
+  return {phase, std::to_string(t.samples), Num(t.sse_shared_A2, "%.6g"),
+          Num(t.sse_separate_A2, "%.6g"), Num(t.lr_statistic, "%.4g"), std::to_string(t.dof),
+          Num(t.p_value, "%.3g"), Num(t.aic_shared, "%.8g"), Num(t.aic_separate, "%.8g"),
+          t.shared ? "shared" : "not shared"};
+}
+
+void FamilySection(HtmlReport& report, const OperatingPointsIdentification& op) {
+  const ModelFamily& family = op.family;
+  report.AddHeading("Across the welding procedure");
+  report.AddParagraph(
+      "The logs are at " + std::to_string(op.points.size()) + " set-points from " +
+      FormatSetPoint({op.variable, family.min_set_point()}) + " to " +
+      FormatSetPoint({op.variable, family.max_set_point()}) +
+      ". Each operating point is identified on its own logs alone (the logs' agreement is "
+      "tested inside a point only); each parameter is then a polynomial of low degree in the "
+      "set-point, weighted by the points' standard errors (operating_points.h). The model's "
+      "top-level parameters are the family at its centre, " +
+      FormatSetPoint({op.variable, family.centre()}) + "; the per-phase statistics below are "
+      "the fit at the operating point nearest it.");
+  std::vector<std::string> header = {"set-point", "logs"};
+  for (int index = 0; index < kFamilyParameterCount; ++index) header.push_back(FamilyParameterName(index));
+  header.push_back("verdict");
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t k = 0; k < op.points.size(); ++k) {
+    const OperatingPointIdentification& point = op.points[k];
+    std::string logs;
+    for (const std::string& path : point.log_paths) logs += (logs.empty() ? "" : ", ") + path;
+    std::vector<std::string> row = {FormatSetPoint({op.variable, point.set_point}), logs};
+    for (int index = 0; index < kFamilyParameterCount; ++index) {
+      const PointEstimate& e = family.points[k].estimates[index];
+      row.push_back(Num(e.value, "%.5g") + " +/- " + Num(e.std_error, "%.2g"));
+    }
+    row.push_back(point.identification.verdict.usable ? "usable" : "NOT USABLE");
+    rows.push_back(row);
+  }
+  report.AddTable(header, rows, "Each operating point's estimates and standard errors");
+  report.AddParagraph(
+      "Do the points share a phase's parameters? The joint fit of the phase over every log "
+      "(shared) against the fits per point (separate), on the current's residual sums of "
+      "squares over the same N samples: LR = N ln(SSE shared / SSE separate), chi-square with "
+      "p (K - 1) degrees of freedom; AIC = N ln(SSE / N) + 2 k. Shared when p >= " +
+      Num(kSharedPValue, "%g") + " and AIC shared <= AIC separate; a shared phase's family is "
+      "the joint fit, constant across the procedure.");
+  report.AddTable({"phase", "N", "SSE shared (A^2)", "SSE separate (A^2)", "LR", "dof", "p",
+                   "AIC shared", "AIC separate", "verdict"},
+                  {SharedRow("short circuit", family.short_circuit_shared),
+                   SharedRow("arc", family.arc_shared)},
+                  "The shared-parameters tests");
+  for (int index = 0; index < kFamilyParameterCount; ++index) {
+    const ParameterFamily& p = family.parameters[index];
+    report.AddFigure(FamilyFigure(family, index),
+                     std::string(FamilyParameterName(index)) +
+                         " against the set-point: each operating point's estimate with its 95 % "
+                         "interval (red), the family of degree " + std::to_string(p.degree) +
+                         " with its 95 % band (blue; weighted residual chi^2 " +
+                         Num(p.chi2, "%.3g") + " on " + std::to_string(p.dof) + " dof)");
+  }
+}
+
+}  // namespace
+
+HtmlReport IdentificationReport(const IdentificationResult& result,
+                                const std::vector<WeldLog>& logs,
+                                const IdentificationOptions& options) {
+  const ModelIdentification& id = result.identification;
+  HtmlReport report("gmaw-ident: the switched model identified from weld logs");
+  report.AddParagraph(
+      "Output-error identification of the paper's switched circuit (Problem 1): per "
+      "phase, the model simulated from E_W over every segment of every log, its "
+      "parameters and each segment's initial current fitted by Ceres, the uncertainty "
+      "from the Jacobian at the optimum with the noise variance from the residuals.");
+  std::vector<std::vector<std::string>> sources;
+  for (const IdentificationSource& s : id.sources) {
+    sources.push_back({s.path, std::to_string(s.samples), Num(s.rate_Hz / 1e3, "%.6g"),
+                       std::to_string(s.short_circuits), std::to_string(s.arcs)});
+  }
+  report.AddTable({"log", "samples", "rate (kHz)", "short circuits", "arcs"}, sources, "Logs");
+  report.AddParagraph("Known: L = " + Num(id.model.known.L_H * 1e6, "%.6g") + " uH, R_L = " +
+                      Num(id.model.known.RL_ohm, "%.6g") + " ohm. Both phases: MSE " +
+                      Num(id.mse_current_A2) + " A^2 (current), " + Num(id.mse_voltage_V2) +
+                      " V^2 (joint voltage); the paper reports 436.79 A^2 and 10.59 V^2 "
+                      "for its model on its experiment.");
+
+  if (result.operating_points) {
+    // The traces of the point nearest the centre, on its own logs and fit.
+    const OperatingPointIdentification& centre =
+        result.operating_points->points[result.operating_points->centre_point];
+    IdentificationResult shown;
+    shown.identification = centre.identification;
+    std::vector<WeldLog> shown_logs;
+    for (const std::size_t k : centre.log_indices) {
+      if (k < logs.size()) shown_logs.push_back(logs[k]);
+    }
+    if (shown_logs.size() == centre.log_indices.size()) {
+      ModelAgainstLog(report, shown, shown_logs, options,
+                      " at the operating point " +
+                          FormatSetPoint({result.operating_points->variable, centre.set_point}) +
+                          " (its own fit)");
+    }
+  } else {
+    ModelAgainstLog(report, result, logs, options, "");
+  }
   if (!id.verdict.usable) {
     report.AddWarning("This fit must not be used (written with --accept-poor-fit): " +
                       id.verdict.Text());
@@ -369,19 +513,35 @@ HtmlReport IdentificationReport(const IdentificationResult& result,
                      "verdict"},
                     rows, "");
   }
+  if (result.operating_points) FamilySection(report, *result.operating_points);
   PhaseSection(report, id.short_circuit);
   PhaseSection(report, id.arc);
   if (!result.validations.empty()) {
     report.AddHeading("Validation on logs not fitted");
     std::vector<std::vector<std::string>> rows;
-    for (const ModelValidation& v : result.validations) {
-      rows.push_back({v.source.path, Num(v.mse_current_A2), Num(v.mse_voltage_V2),
-                      Num(v.short_circuit.nrmse_current_pct, "%.3g"),
-                      Num(v.arc.nrmse_current_pct, "%.3g")});
+    const bool at_set_points = result.operating_points.has_value() &&
+                               result.validation_set_points.size() == result.validations.size();
+    for (std::size_t k = 0; k < result.validations.size(); ++k) {
+      const ModelValidation& v = result.validations[k];
+      std::vector<std::string> row = {v.source.path};
+      if (at_set_points) {
+        row.push_back(FormatSetPoint(
+            {result.operating_points->variable, result.validation_set_points[k]}));
+      }
+      for (const std::string& cell :
+           {Num(v.mse_current_A2), Num(v.mse_voltage_V2),
+            Num(v.short_circuit.nrmse_current_pct, "%.3g"), Num(v.arc.nrmse_current_pct, "%.3g")}) {
+        row.push_back(cell);
+      }
+      rows.push_back(row);
     }
-    report.AddTable({"log", "MSE current (A^2)", "MSE voltage (V^2)",
-                     "NRMSE short circuit (%)", "NRMSE arc (%)"},
-                    rows, "");
+    std::vector<std::string> header = {"log"};
+    if (at_set_points) header.push_back("set-point (the family there)");
+    for (const char* name : {"MSE current (A^2)", "MSE voltage (V^2)", "NRMSE short circuit (%)",
+                             "NRMSE arc (%)"}) {
+      header.push_back(name);
+    }
+    report.AddTable(header, rows, "");
   }
   return report;
 }

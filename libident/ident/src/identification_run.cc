@@ -1,5 +1,6 @@
 #include "gmaw/ident/identification_run.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -67,6 +68,42 @@ void FitLine(std::ostringstream& out, const FitStatistics& fit) {
       << FormatDouble("%.4g", fit.mse_voltage_V2) << " V^2 (joint voltage); NRMSE "
       << FormatDouble("%.3g", fit.nrmse_current_pct) << " %; " << fit.segments
       << " segments, " << fit.samples << " samples\n";
+}
+
+void SharedLine(std::ostringstream& out, const char* phase, const SharedParametersTest& t) {
+  out << "shared " << phase << " parameters: LR " << FormatDouble("%.4g", t.lr_statistic)
+      << " (dof " << t.dof << "), p = " << FormatDouble("%.3g", t.p_value) << ", AIC shared "
+      << FormatDouble("%.8g", t.aic_shared) << ", separate " << FormatDouble("%.8g", t.aic_separate)
+      << ": " << (t.shared ? "shared" : "NOT shared") << "\n";
+}
+
+void OperatingPointsText(std::ostringstream& out, const OperatingPointsIdentification& op) {
+  const ModelFamily& family = op.family;
+  for (const OperatingPointIdentification& point : op.points) {
+    out << "operating point " << FormatSetPoint({op.variable, point.set_point}) << " (";
+    for (std::size_t k = 0; k < point.log_paths.size(); ++k) {
+      out << (k > 0 ? ", " : "") << point.log_paths[k];
+    }
+    out << "):";
+    for (const PhaseIdentification* phase :
+         {&point.identification.short_circuit, &point.identification.arc}) {
+      for (const ParameterEstimate& e : phase->parameters) {
+        out << " " << e.name << " " << FormatDouble("%.6g", e.value) << " +/- "
+            << FormatDouble("%.3g", e.std_error);
+      }
+    }
+    out << (point.identification.verdict.usable ? "" : " (NOT USABLE)") << "\n";
+  }
+  SharedLine(out, "short-circuit", family.short_circuit_shared);
+  SharedLine(out, "arc", family.arc_shared);
+  out << "family over [" << FormatSetPoint({op.variable, family.min_set_point()}) << ", "
+      << FormatSetPoint({op.variable, family.max_set_point()}) << "]:";
+  for (int index = 0; index < kFamilyParameterCount; ++index) {
+    out << (index > 0 ? "," : "") << " " << FamilyParameterName(index) << " degree "
+        << family.parameters[index].degree;
+  }
+  out << "; the top-level model is the family at its centre, "
+      << FormatSetPoint({op.variable, family.centre()}) << "\n";
 }
 
 }  // namespace
@@ -146,11 +183,31 @@ IdentificationResult RunIdentification(const IdentificationRequest& request) {
   read.require_current = true;
   read.require_joint_voltage = true;
   const std::vector<WeldLog> logs = ReadLogs(request.log_paths, read);
+  const SetPointFlags flags = ParseSetPointFlags(request.set_points);
+  const std::vector<std::optional<SetPoint>> set_points =
+      ResolveLogSetPoints(logs, flags, request.validate_paths);
 
   IdentificationResult result;
-  result.identification = IdentifyModel(logs, request.known, request.options);
-  if (!result.identification.IsUsable()) {
-    throw UnusableResult(result.identification.UnusableReason());
+  std::vector<SetPoint> known_set_points;
+  for (const std::optional<SetPoint>& set_point : set_points) {
+    if (set_point) known_set_points.push_back(*set_point);
+  }
+  const bool several = std::any_of(
+      known_set_points.begin(), known_set_points.end(),
+      [&](const SetPoint& s) { return s.value != known_set_points.front().value; });
+  if (!several) {
+    if (!known_set_points.empty()) result.set_point = known_set_points.front();
+    result.identification = IdentifyModel(logs, request.known, request.options);
+    if (!result.identification.IsUsable()) {
+      throw UnusableResult(result.identification.UnusableReason());
+    }
+  } else {
+    result.operating_points =
+        IdentifyOperatingPoints(logs, known_set_points, request.known, request.options);
+    if (!result.operating_points->IsUsable()) {
+      throw UnusableResult(result.operating_points->UnusableReason());
+    }
+    result.identification = TopLevelIdentification(*result.operating_points);
   }
   FitVerdict& verdict = result.identification.verdict;
   if (!verdict.usable) {
@@ -162,8 +219,25 @@ IdentificationResult RunIdentification(const IdentificationRequest& request) {
   }
   for (const std::string& path : request.validate_paths) {
     const WeldLog log = ReadWeldLog(path, read);
-    result.validations.push_back(
-        ValidateModel(result.identification.model, log, request.options));
+    if (!result.operating_points) {
+      result.validations.push_back(
+          ValidateModel(result.identification.model, log, request.options));
+      continue;
+    }
+    const ModelFamily& family = result.operating_points->family;
+    const std::optional<SetPoint> at = ResolveOneSetPoint(log, flags);
+    if (!at) {
+      throw InputError(path + ": a validation log of a family needs its set-point (a "
+                       "`# set_point:` line or --set-point \"" + path + "=...\")");
+    }
+    if (at->variable != family.variable || !family.Covers(at->value)) {
+      throw InputError(path + ": set-point " + FormatSetPoint(*at) +
+                       " is outside the family's range [" +
+                       FormatSetPoint({family.variable, family.min_set_point()}) + ", " +
+                       FormatSetPoint({family.variable, family.max_set_point()}) + "]");
+    }
+    result.validation_set_points.push_back(at->value);
+    result.validations.push_back(ValidateModel(family.At(at->value), log, request.options));
   }
 
   // Everything is made before anything is written.
@@ -174,7 +248,10 @@ IdentificationResult RunIdentification(const IdentificationRequest& request) {
   }
   const std::string model_text =
       DumpJson(ModelFileJson(result.identification, request.options, sha256,
-                             result.validations, validation_sha256));
+                             result.validations, validation_sha256,
+                             {result.set_point, result.operating_points
+                                                    ? &*result.operating_points
+                                                    : nullptr}));
   std::string report_text;
   if (!request.report_path.empty()) {
     report_text = IdentificationReport(result, logs, request.options).Render();
@@ -236,6 +313,8 @@ std::string IdentificationSummaryText(const IdentificationResult& result) {
     }
     out << (a.agrees() ? ": agrees\n" : ": DISAGREES\n");
   }
+  if (result.set_point) out << "set-point: " << FormatSetPoint(*result.set_point) << "\n";
+  if (result.operating_points) OperatingPointsText(out, *result.operating_points);
   if (!id.verdict.usable) out << "verdict: NOT USABLE (accepted): " << id.verdict.Text() << "\n";
   out << "both phases: MSE " << FormatDouble("%.4g", id.mse_current_A2) << " A^2 and "
       << FormatDouble("%.4g", id.mse_voltage_V2) << " V^2 (the paper's model on its data: "

@@ -158,11 +158,18 @@ Json SourceJson(const IdentificationSource& source, const std::string& sha256) {
 
 }  // namespace
 
+nlohmann::ordered_json SetPointJson(const SetPoint& set_point) {
+  return {{"variable", SetPointVariableKey(set_point.variable)},
+          {"unit", SetPointUnit(set_point.variable)},
+          {"value", JsonNumber(set_point.value)}};
+}
+
 nlohmann::ordered_json ModelFileJson(const ModelIdentification& result,
                                      const IdentificationOptions& options,
                                      const std::vector<std::string>& sha256,
                                      const std::vector<ModelValidation>& validations,
-                                     const std::vector<std::string>& validation_sha256) {
+                                     const std::vector<std::string>& validation_sha256,
+                                     const ModelFileSetPoints& set_points) {
   if (sha256.size() != result.sources.size() ||
       validation_sha256.size() != validations.size()) {
     throw std::invalid_argument("ModelFileJson: " + std::to_string(sha256.size()) +
@@ -174,6 +181,12 @@ nlohmann::ordered_json ModelFileJson(const ModelIdentification& result,
   Json json;
   json["schema"] = "gmaw-model/1";
   json["known"] = {{"L_H", result.model.known.L_H}, {"RL_ohm", result.model.known.RL_ohm}};
+  const OperatingPointsIdentification* family = set_points.operating_points;
+  if (family != nullptr) {
+    json["set_point"] = SetPointJson({family->variable, family->family.centre()});
+  } else if (set_points.set_point) {
+    json["set_point"] = SetPointJson(*set_points.set_point);
+  }
   json["short_circuit"] = PhaseJson(result.short_circuit);
   json["arc"] = PhaseJson(result.arc);
   json["fit"] = {{"mse_current_A2", JsonNumber(result.mse_current_A2)},
@@ -229,6 +242,24 @@ nlohmann::ordered_json ModelFileJson(const ModelIdentification& result,
     agreement.push_back(entry);
   }
   json["statistics"] = {{"log_agreement", agreement}};
+  if (family != nullptr) {
+    const std::string centre = FormatSetPoint({family->variable, family->family.centre()});
+    const OperatingPointIdentification& point = family->points[family->centre_point];
+    std::string logs;
+    for (const std::string& path : point.log_paths) logs += (logs.empty() ? "" : ", ") + path;
+    json["statistics"]["top_level"] = {
+        {"parameters", "the family at its centre, " + centre +
+                           ": parameters, std_error, relative_std_error and ci95 "
+                           "(operating_points.family)"},
+        {"phase_statistics", "correlation, fit, residuals, diagnosis, excluded, solver and "
+                             "warnings of the fit at the operating point " +
+                                 FormatSetPoint({family->variable, point.set_point}) +
+                                 " (nearest the centre), on its logs: " + logs},
+        {"fit", "every operating point's own fit, pooled over its samples"},
+        {"verdict", "every operating point's, each reason prefixed with its set-point"},
+        {"log_agreement", "each log against its own operating point's model"}};
+    json["operating_points"] = ModelFamilyToJson(family->family);
+  }
   return json;
 }
 

@@ -5,6 +5,7 @@
 //
 //   { "schema": "gmaw-model/1",
 //     "known": { "L_H", "RL_ohm" },
+//     "set_point": { "variable", "unit", "value" },   (when known)
 //     "short_circuit" | "arc": {
 //       "parameters":         { "R1_ohm", ... },
 //       "std_error":          { ... },            (null: not determined)
@@ -36,10 +37,21 @@
 //                    "short_circuits", "arcs" } ],
 //     "validation": [ { "path", "sha256", "samples", "rate_Hz",
 //                       "short_circuit": {fit}, "arc": {fit},
-//                       "mse_current_A2", "mse_voltage_V2" } ] }
+//                       "mse_current_A2", "mse_voltage_V2" } ],
+//     "verdict": {...},
+//     "statistics": { "log_agreement": [...],
+//                     "top_level": { "parameters", "phase_statistics", "fit",
+//                                    "verdict", "log_agreement" } },
+//                    (top_level with a family: what each item comes from)
+//     "operating_points": {...} }          (ModelFamilyToJson, with a family)
+//
+// With a family (logs at several set-points) the top-level "set_point" is
+// the family's centre, where the top-level parameters are
+// (TopLevelIdentification).
 //
 // No timing is written: the same logs and options give the same bytes.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,8 +59,19 @@
 
 #include "gmaw/ident/identification_options.h"
 #include "gmaw/ident/model_identification.h"
+#include "gmaw/ident/operating_point_identification.h"
+#include "gmaw/model/set_point.h"
 
 namespace gmaw {
+
+// What model.json says of the procedure's set-points.
+struct ModelFileSetPoints {
+  std::optional<SetPoint> set_point;  // the top-level "set_point"
+  const OperatingPointsIdentification* operating_points = nullptr;  // with a family
+};
+
+// model.json's "set_point": { "variable", "unit", "value" }.
+nlohmann::ordered_json SetPointJson(const SetPoint& set_point);
 
 // The document; sha256 holds each source's digest (same order as
 // result.sources), validation_sha256 each validation log's.
@@ -56,7 +79,8 @@ nlohmann::ordered_json ModelFileJson(
     const ModelIdentification& result, const IdentificationOptions& options,
     const std::vector<std::string>& sha256,
     const std::vector<ModelValidation>& validations = {},
-    const std::vector<std::string>& validation_sha256 = {});
+    const std::vector<std::string>& validation_sha256 = {},
+    const ModelFileSetPoints& set_points = {});
 
 // ModelFileJson with the digests of the files at the sources' paths,
 // written atomically to `path`. Throws InputError naming an unreadable
