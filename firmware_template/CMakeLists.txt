@@ -75,7 +75,7 @@ endfunction()
 
 add_executable(gmaw_fw
   src/startup.cc src/clock.cc src/current_sensing.cc src/power_stage.cc
-  src/safe_state.cc src/watchdog.cc src/main.cc)
+  src/safe_state.cc src/set_point_sensing.cc src/watchdog.cc src/main.cc)
 gmaw_fw_image(gmaw_fw)
 add_custom_command(TARGET gmaw_fw POST_BUILD
   COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:gmaw_fw> $<TARGET_FILE_DIR:gmaw_fw>/gmaw_fw.bin

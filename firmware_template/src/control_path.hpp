@@ -21,6 +21,7 @@
 #include <cstdint>
 
 #include "board.hpp"
+#include "gmaw/controller/gain_schedule.h"
 #include "gmaw/controller/prbs_excitation.h"
 #include "gmaw/controller/switched_current_controller.h"
 
@@ -89,6 +90,13 @@ class ControlPath {
     }
     return ToCompare(e_w_V);
   }
+
+  // A gain schedule's new gains (gain_schedule.h), between two control
+  // steps: SwitchedCurrentController::SetGains (the PIDs at once and
+  // bumplessly, the ramps and the floor at the next phase change). The
+  // firmware calls it from the main loop with the control interrupt
+  // masked, so that no step sees half the copy.
+  void SetGains(const controller::ScheduledGains& gains) { controller_.SetGains(gains); }
 
   bool tripped() const { return tripped_; }
   bool excitation_build() const { return excitation_build_; }

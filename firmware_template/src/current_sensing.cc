@@ -36,6 +36,18 @@ void StartCurrentSensing() {
   master.CR2 = master.CR2 | adc::kCr2On;
 }
 
+void MaskControlInterrupt() {
+  NvicDisable(irq::kAdc);
+  // The write must have taken effect before the copy begins.
+  DataSyncBarrier();
+  InstructionSyncBarrier();
+}
+
+void UnmaskControlInterrupt() {
+  DataSyncBarrier();  // the copy is complete before the interrupt can run
+  NvicEnable(irq::kAdc, kControlPriority);
+}
+
 AdcPair TakeConversions() {
   Adc1().SR = ~adc::kSrInjectedEndOfConversion;  // rc_w0: zeros clear
   return {Adc1().JDR[0], Adc2().JDR[0]};

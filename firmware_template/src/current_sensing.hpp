@@ -26,4 +26,11 @@ struct AdcPair {
 // In the control interrupt: clears JEOC and reads both results.
 AdcPair TakeConversions();
 
+// The control interrupt held off (NVIC, the ADC's line only) and let
+// through again: around the main loop's copy of new gains into the
+// control path. A trigger meanwhile stays pending and is taken at once
+// when unmasked, so a step is delayed by the copy at most.
+void MaskControlInterrupt();
+void UnmaskControlInterrupt();
+
 }  // namespace gmaw::fw

@@ -6,6 +6,13 @@
 //
 //   TIM1 update (middle of the ON pulse) -> ADC1+ADC2 sample I_W, U_arc
 //   -> JEOC interrupt -> ControlPath::Step -> TIM1 CCR1 (next period)
+//
+// A scheduled build (gain_table::kScheduled) also reads the operator's
+// set-point in the main loop, every kSetPointReadingPeriods control
+// periods (ADC1's regular conversion, software start), filters it and,
+// when the set-point in use changes, interpolates the schedule's gains
+// there and hands them to the control path, the control interrupt masked
+// for the copy only (set_point_input.hpp).
 
 #include <cstdint>
 
@@ -16,6 +23,8 @@
 #include "generated/gain_table.hpp"
 #include "power_stage.hpp"
 #include "safe_state.hpp"
+#include "set_point_input.hpp"
+#include "set_point_sensing.hpp"
 #include "stm32f407_registers.hpp"
 #include "watchdog.hpp"
 
@@ -33,6 +42,22 @@ static_assert(gain_table::kDutyMax <= kHardwareMaxDuty &&
 
 ControlPath control_path;
 volatile std::uint32_t control_periods = 0;
+
+// The set-point input and the schedule (a scheduled build only).
+SetPointSchedule set_point_schedule;
+
+std::uint32_t ReadSetPointNow() {
+  StartSetPointConversion();
+  while (!SetPointConversionDone()) {
+  }
+  return TakeSetPointConversion();
+}
+
+void HandOverGains(const controller::ScheduledGains& gains) {
+  MaskControlInterrupt();
+  control_path.SetGains(gains);
+  UnmaskControlInterrupt();
+}
 
 }  // namespace
 }  // namespace gmaw::fw
@@ -63,16 +88,35 @@ extern "C" void gmaw_main() {
                       gain_table::kDutyMax);
   }
   StartCurrentSensing();
+  if constexpr (gain_table::kScheduled && !gain_table::kExcitationBuild) {
+    // The gains at the operator's set-point before the first step.
+    StartSetPointSensing(gain_table::kSetPointAdcChannel, gain_table::kSetPointGpioPort,
+                         gain_table::kSetPointGpioPin);
+    set_point_schedule.Init(gain_table::kSchedule, gain_table::kScheduleSize, kSetPointInput,
+                            ReadSetPointNow());
+    HandOverGains(set_point_schedule.gains());
+    StartSetPointConversion();
+  }
   StartPwm(PwmHalfPeriodCounts(kPwmRate_Hz), gain_table::kPwmPeriodsPerControlStep);
   StartWatchdog();
 
   std::uint32_t refreshed_at = control_periods;
+  std::uint32_t read_at = refreshed_at;
   for (;;) {
     WaitForInterrupt();
     const std::uint32_t now = control_periods;
     if (now != refreshed_at) {
       RefreshWatchdog();
       refreshed_at = now;
+    }
+    if constexpr (gain_table::kScheduled && !gain_table::kExcitationBuild) {
+      if (now - read_at >= gain_table::kSetPointReadingPeriods && SetPointConversionDone()) {
+        read_at = now;
+        if (set_point_schedule.Reading(TakeSetPointConversion())) {
+          HandOverGains(set_point_schedule.gains());
+        }
+        StartSetPointConversion();
+      }
     }
   }
 }

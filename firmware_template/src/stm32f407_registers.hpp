@@ -71,6 +71,8 @@ inline constexpr std::uint32_t kCfgrSwsPll = 0x2u << 2;
 inline constexpr std::uint32_t kCfgrPrescalerMask = (0xFu << 4) | (0x7u << 10) | (0x7u << 13);
 inline constexpr std::uint32_t kCfgrAhbDiv1Apb1Div4Apb2Div2 = (0x5u << 10) | (0x4u << 13);
 inline constexpr std::uint32_t kAhb1GpioA = 1u << 0;
+// AHB1ENR: GPIOxEN at bit x (A = 0, B = 1, C = 2, ...).
+inline constexpr std::uint32_t Ahb1Gpio(std::uint32_t port) { return 1u << port; }
 inline constexpr std::uint32_t kApb1Pwr = 1u << 28;
 inline constexpr std::uint32_t kApb2Tim1 = 1u << 0;
 inline constexpr std::uint32_t kApb2Adc1 = 1u << 8;
@@ -222,6 +224,19 @@ inline constexpr std::uint32_t Smpr2(std::uint32_t channel, std::uint32_t code) 
   return code << (3 * channel);
 }
 inline constexpr std::uint32_t kSample15Cycles = 0x1u;
+inline constexpr std::uint32_t kSample56Cycles = 0x3u;
+// SMPR1 sample time of channel 10-18: 3 bits at 3*(channel - 10).
+inline constexpr std::uint32_t Smpr1(std::uint32_t channel, std::uint32_t code) {
+  return code << (3 * (channel - 10));
+}
+// The regular group, converted by software start (the set-point input):
+// SR.EOC (bit 1) is set at the end of the conversion and cleared by
+// reading DR; CR2.SWSTART (bit 30) starts it once ADON = 1; SQR1.L[23:20]
+// = 0 is one conversion, of the channel in SQR3.SQ1[4:0].
+inline constexpr std::uint32_t kSrEndOfConversion = 1u << 1;  // EOC
+inline constexpr std::uint32_t kCr2SoftwareStart = 1u << 30;  // SWSTART
+inline constexpr std::uint32_t kSqr1LengthMask = 0xFu << 20;
+inline constexpr std::uint32_t kSqr3FirstMask = 0x1Fu;
 // CCR: ADCPRE[17:16] = 01, ADCCLK = PCLK2/4 = 21 MHz (at most 36 MHz);
 // MULTI[4:0] = 00101, dual injected simultaneous mode: ADC1 and ADC2
 // sample I_W and U_arc at the same instant.
@@ -322,6 +337,10 @@ inline RccRegisters& Rcc() { return *reinterpret_cast<RccRegisters*>(0x40023800u
 inline FlashRegisters& Flash() { return *reinterpret_cast<FlashRegisters*>(0x40023C00u); }
 inline PwrRegisters& Pwr() { return *reinterpret_cast<PwrRegisters*>(0x40007000u); }
 inline GpioRegisters& GpioA() { return *reinterpret_cast<GpioRegisters*>(0x40020000u); }
+// Port A, B, C, ... at 0x4002 0000 + 0x400 x port (RM0090 table 1).
+inline GpioRegisters& GpioPort(std::uint32_t port) {
+  return *reinterpret_cast<GpioRegisters*>(0x40020000u + 0x400u * port);
+}
 inline AdvancedTimerRegisters& Tim1() {
   return *reinterpret_cast<AdvancedTimerRegisters*>(0x40010000u);
 }
@@ -340,6 +359,10 @@ inline NvicRegisters& Nvic() { return *reinterpret_cast<NvicRegisters*>(0xE000E1
 inline void DataSyncBarrier() { asm volatile("dsb 0xF" ::: "memory"); }
 inline void InstructionSyncBarrier() { asm volatile("isb 0xF" ::: "memory"); }
 inline void DisableInterrupts() { asm volatile("cpsid i" ::: "memory"); }
+
+inline void NvicDisable(unsigned irq_number) {
+  Nvic().ICER[irq_number / 32] = 1u << (irq_number % 32);
+}
 inline void WaitForInterrupt() { asm volatile("wfi"); }
 
 inline void NvicEnable(unsigned irq_number, std::uint8_t priority) {

@@ -129,13 +129,15 @@ inline std::uint32_t AdcCounts(float value, float per_count) {
   return static_cast<std::uint32_t>(counts);
 }
 
-// Runs the loop. `step(path, i_counts, u_counts)` performs the control
-// step (the target wraps it in its instruction count); `record(r)` sees
-// every sample. Returns the controller's detected phase changes.
-template <class StepFunction, class RecordFunction>
-std::uint32_t RunClosedLoop(StepFunction&& step, RecordFunction&& record) {
-  ControlPath path;
-  path.Init(gain_table::kControllerConfig, kTestBoard, kHalfPeriodCounts, gain_table::kDutyMax);
+// Runs the loop on `path` (initialised by the caller). `step(path,
+// i_counts, u_counts)` performs the control step (the target wraps it in
+// its instruction count); `record(r)` sees every sample; `between(path,
+// k)` runs after sample k's step, before the next one, where the
+// firmware's main loop runs (the set-point input and the gain schedule:
+// schedule_case.hpp). Returns the controller's detected phase changes.
+template <class StepFunction, class RecordFunction, class BetweenFunction>
+std::uint32_t RunClosedLoopOn(ControlPath& path, StepFunction&& step, RecordFunction&& record,
+                              BetweenFunction&& between) {
   constexpr float kStartCurrent_A = 150.0f;
   path.Reset(controller::ControlPhase::kArc, kStartCurrent_A,
              plant::kEac + (static_cast<float>(plant::kRL_ohm) + plant::kRarc) * kStartCurrent_A);
@@ -156,6 +158,7 @@ std::uint32_t RunClosedLoop(StepFunction&& step, RecordFunction&& record) {
                                        AdcCounts(u_arc_V, kTestBoard.u_arc_V_per_count));
     if (path.tripped()) return 0;
     record(StepRecord{k, path.controller().e_w_V(), compare});
+    between(path, k);
 
     const float e_w_V = static_cast<float>(applied_compare) * volts_per_count;
     if (short_circuit) {
@@ -168,6 +171,14 @@ std::uint32_t RunClosedLoop(StepFunction&& step, RecordFunction&& record) {
     applied_compare = compare;
   }
   return path.controller().phase_changes();
+}
+
+// The loop with the generated table and nothing between the steps.
+template <class StepFunction, class RecordFunction>
+std::uint32_t RunClosedLoop(StepFunction&& step, RecordFunction&& record) {
+  ControlPath path;
+  path.Init(gain_table::kControllerConfig, kTestBoard, kHalfPeriodCounts, gain_table::kDutyMax);
+  return RunClosedLoopOn(path, step, record, [](ControlPath&, std::uint32_t) {});
 }
 
 // The detector's guards on the target (phase_detector.h), driven by a

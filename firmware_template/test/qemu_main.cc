@@ -10,8 +10,9 @@
 // host test turns them into instructions.
 //
 // Output on the semihosting console: one line per control period
-// (record_format.hpp), then "key value" lines; the exit status is 0, or 1
-// if the overcurrent trip fired, 2 on a fault.
+// (record_format.hpp), then the gain schedule's case (schedule_case.hpp),
+// one line per period marked "S ", then "key value" lines; the exit
+// status is 0, or 1 if the overcurrent trip fired, 2 on a fault.
 
 #include <cstdint>
 
@@ -19,6 +20,7 @@
 #include "console.hpp"
 #include "control_step.hpp"
 #include "record_format.hpp"
+#include "schedule_case.hpp"
 #include "semihosting.hpp"
 #include "stm32f407_registers.hpp"
 
@@ -100,6 +102,23 @@ extern "C" void gmaw_main() {
 
   const GuardOutcome guard = RunGuardScenario(ControlStep);
 
+  Timing schedule_timing, after_change_timing, between_timing;
+  std::uint32_t after_change_steps = 0;
+  const ScheduleCaseOutcome schedule = RunScheduleCase(
+      [&](gmaw::fw::ControlPath& path, std::uint32_t i_counts, std::uint32_t u_counts,
+          bool after_change) {
+        Timing& timing = after_change ? after_change_timing : schedule_timing;
+        after_change_steps += after_change ? 1 : 0;
+        return Timed(timing, [&] { return ControlStep(path, i_counts, u_counts); });
+      },
+      [](const StepRecord& record) {
+        char line[2 + kRecordLineLength];
+        line[0] = 'S';
+        line[1] = ' ';
+        console.Write(line, FormatRecord(line + 2, record));
+      },
+      [&](auto&& work) { Timed(between_timing, work); });
+
   console.Line("phase_changes", phase_changes);
   console.Line("guard_masked_onset_sample", guard.masked_onset_sample);
   console.Line("guard_reignition_sample", guard.reignition_sample);
@@ -112,6 +131,17 @@ extern "C" void gmaw_main() {
   console.Line("call_ticks_total", call_timing.total_ticks);
   console.Line("calibration_instructions", kCalibrationInstructions);
   console.Line("calibration_ticks", calibration_ticks);
+  console.Line("schedule_phase_changes", schedule.phase_changes);
+  console.Line("schedule_gain_changes", schedule.gain_changes);
+  console.Line("schedule_after_change_steps", after_change_steps);
+  console.Line("schedule_step_ticks_max", schedule_timing.max_ticks);
+  console.Line("schedule_after_change_ticks_max", after_change_timing.max_ticks);
+  console.Line("schedule_after_change_ticks_total", after_change_timing.total_ticks);
+  console.Line("schedule_between_ticks_max", between_timing.max_ticks);
+  console.Line("schedule_first_set_point_milli",
+               static_cast<std::uint32_t>(schedule.first_set_point * 1000.0f + 0.5f));
+  console.Line("schedule_last_set_point_milli",
+               static_cast<std::uint32_t>(schedule.last_set_point * 1000.0f + 0.5f));
   console.Flush();
-  Exit(phase_changes == 0 ? 1 : 0);
+  Exit(phase_changes == 0 || schedule.phase_changes == 0 ? 1 : 0);
 }

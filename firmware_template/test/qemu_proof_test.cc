@@ -28,6 +28,7 @@
 #include "gmaw/sim/excitation.h"
 #include "prbs_case.hpp"
 #include "record_format.hpp"
+#include "schedule_case.hpp"
 
 namespace gmaw::fw::test {
 namespace {
@@ -46,6 +47,7 @@ constexpr int kEmulatorTimeout_s = 120;
 struct ProgramOutput {
   int exit_status = -1;
   std::vector<std::string> records;      // the per-period lines
+  std::vector<std::string> schedule_records;  // the schedule case's ("S " lines)
   std::map<std::string, double> values;  // the "key value" lines
 };
 
@@ -75,6 +77,10 @@ ProgramOutput Parse(const std::string& text, int exit_status) {
   while (std::getline(lines, line)) {
     if (IsRecord(line)) {
       output.records.push_back(line);
+      continue;
+    }
+    if (line.size() > 2 && line.compare(0, 2, "S ") == 0 && IsRecord(line.substr(2))) {
+      output.schedule_records.push_back(line.substr(2));
       continue;
     }
     std::istringstream fields(line);
@@ -180,6 +186,69 @@ TEST_F(FirmwareOnEmulatedCortexM4F, TakesAtMost200InstructionsPerControlStep) {
   RecordProperty("instructions_per_step_worst_bound", std::to_string(worst));
   EXPECT_LE(worst, kMaxInstructionsPerStep);
   EXPECT_LE(mean, worst);
+}
+
+// The gain schedule's case (schedule_case.hpp): the same closed loop along
+// a ramp of the set-point across a three-point grid, the set-point input
+// filtered and the gains interpolated and handed over between the steps
+// as the firmware's main loop does.
+TEST_F(FirmwareOnEmulatedCortexM4F, RunsTheScheduleAlongASetPointRampBitForBitAsTheHost) {
+  ASSERT_EQ(target_->schedule_records.size(), kSamples);
+  ASSERT_EQ(host_->schedule_records.size(), kSamples);
+  for (std::size_t k = 0; k < kSamples; ++k) {
+    ASSERT_EQ(target_->schedule_records[k], host_->schedule_records[k])
+        << "first difference at control period " << k << " of the schedule's case";
+  }
+  EXPECT_EQ(Value(*target_, "schedule_phase_changes"), kPlantPhaseChanges);
+  EXPECT_EQ(Value(*host_, "schedule_phase_changes"), kPlantPhaseChanges);
+  // The ramp crosses the whole grid (4 to 10 m/min), from below to above.
+  for (const ProgramOutput* output : {target_, host_}) {
+    EXPECT_LT(Value(*output, "schedule_first_set_point_milli"), 4000);
+    EXPECT_GT(Value(*output, "schedule_last_set_point_milli"), 10000);
+  }
+  // The gains changed often, and the same number of times on both.
+  const double changes = Value(*target_, "schedule_gain_changes");
+  EXPECT_GT(changes, 100);
+  EXPECT_EQ(changes, Value(*host_, "schedule_gain_changes"));
+  EXPECT_EQ(Value(*target_, "schedule_after_change_steps"), changes);
+  // And they mattered: E_W is not that of the unscheduled loop.
+  std::size_t differing = 0;
+  for (std::size_t k = 0; k < kSamples; ++k) {
+    differing += target_->schedule_records[k] != target_->records[k] ? 1 : 0;
+  }
+  EXPECT_GT(differing, kSamples / 2);
+}
+
+TEST_F(FirmwareOnEmulatedCortexM4F, TakesAtMost200InstructionsPerStepAlongTheScheduleAndRightAfterAGainChange) {
+  const double ticks_per_instruction =
+      Value(*target_, "calibration_ticks") / Value(*target_, "calibration_instructions");
+  ASSERT_GT(ticks_per_instruction, 0);
+  const double worst =
+      (Value(*target_, "schedule_step_ticks_max") + kTickUncertainty) / ticks_per_instruction;
+  const double worst_after_change =
+      (Value(*target_, "schedule_after_change_ticks_max") + kTickUncertainty) /
+      ticks_per_instruction;
+  const double changes = Value(*target_, "schedule_after_change_steps");
+  ASSERT_GT(changes, 0);
+  const double mean_after_change =
+      Value(*target_, "schedule_after_change_ticks_total") / changes / ticks_per_instruction;
+  // The main loop's work between two steps (a reading, the filter, and on
+  // a change the interpolation and SetGains): not in the control step,
+  // reported for the budget of the main loop.
+  const double between =
+      (Value(*target_, "schedule_between_ticks_max") + kTickUncertainty) / ticks_per_instruction;
+  std::printf(
+      "control step along the schedule (instructions): worst at most %.0f; right after a gain "
+      "change mean %.1f, worst at most %.0f; the main loop's reading, interpolation and "
+      "SetGains at most %.0f\n",
+      worst, mean_after_change, worst_after_change, between);
+  RecordProperty("schedule_instructions_per_step_worst_bound", std::to_string(worst));
+  RecordProperty("schedule_instructions_after_change_worst_bound",
+                 std::to_string(worst_after_change));
+  RecordProperty("schedule_instructions_between_worst_bound", std::to_string(between));
+  EXPECT_LE(worst, kMaxInstructionsPerStep);
+  EXPECT_LE(worst_after_change, kMaxInstructionsPerStep);
+  EXPECT_LE(mean_after_change, worst_after_change);
 }
 
 // The excitation build (prbs_case.hpp): its image on the emulated
