@@ -17,7 +17,10 @@
 #include "gmaw/model/circuit_model.h"
 #include "gmaw/core/file_io.h"
 #include "gmaw/core/json_file.h"
+#include "gmaw/core/number_text.h"
+#include "gmaw/log/log_set_point.h"
 #include "gmaw/log/weld_log.h"
+#include "gmaw/model/operating_points.h"
 #include "testing/scratch_dir.h"
 #include "testing/data_dir.h"
 
@@ -26,14 +29,17 @@ namespace {
 
 using testing::kData;
 
-TEST(SampleData, RegenerateShRemakesTheOpenLoopLogAndItsTruthByteForByte) {
+TEST(SampleData, RegenerateShRemakesTheOpenLoopLogsAndTheirTruthsByteForByte) {
   const std::filesystem::path out = std::filesystem::temp_directory_path() /
                                     ("gmaw-sample-data-" + std::to_string(::getpid()));
   const std::string command = "GMAW_BIN_DIR='" + testing::BinDir() + "' '" + kData +
                               "regenerate.sh' '" + out.string() + "' > /dev/null";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   for (const char* name : {"openloop-paper.csv", "openloop-paper.truth.json",
-                           "openloop-physical.csv", "openloop-physical.truth.json"}) {
+                           "openloop-physical.csv", "openloop-physical.truth.json",
+                           "procedure-4.csv", "procedure-4.truth.json", "procedure-7.csv",
+                           "procedure-7.truth.json", "procedure-10.csv",
+                           "procedure-10.truth.json"}) {
     const std::string regenerated = ReadFile((out / name).string());
     const std::string shipped = ReadFile(kData + name);
     EXPECT_TRUE(regenerated == shipped)
@@ -137,6 +143,33 @@ TEST(SampleData, ThePhysicalProcessLogIsHalfASecondOfShortArcAt21Volts) {
   EXPECT_LE(metrics.t_sc_mean_ms, 6);
   const JsonDocument truth = JsonDocument::Load(kData + "openloop-physical.truth.json");
   truth.root().RequireSchema("gmaw-physical-truth/1");
+}
+
+TEST(SampleData, TheProcedureLogsAreTheFamilyAtTheirSetPointsWithFasterTransferAtHigherFeed) {
+  const std::optional<ModelFamily> family = ReadModelFamily(kData + "procedure-family.json");
+  ASSERT_TRUE(family.has_value());
+  double previous_sc_rate_per_s = 0, previous_t_arc_ms = 1e9;
+  for (const double feed : {4.0, 7.0, 10.0}) {
+    const std::string name = "procedure-" + FormatDouble("%g", feed);
+    const WeldLog log = ReadWeldLog(kData + name + ".csv");
+    EXPECT_EQ(log.size(), 25000u) << name;
+    const std::optional<SetPoint> set_point = LogSetPoint(log);
+    ASSERT_TRUE(set_point.has_value()) << name;
+    EXPECT_EQ(set_point->variable, SetPointVariable::kWireFeedSpeed);
+    EXPECT_EQ(set_point->value, feed);
+    EXPECT_EQ(log.Metadata("model_sha256"), Sha256OfFile(kData + "procedure-family.json"));
+    const JsonDocument truth = JsonDocument::Load(kData + name + ".truth.json");
+    EXPECT_EQ(truth.root().At("set_point").At("value").Number(), feed);
+    const JsonNode arc = truth.root().At("model").At("arc").At("parameters");
+    EXPECT_EQ(arc.At("E_ac_V").Number(), family->At(feed).arc.E_ac_V) << name;
+    EXPECT_EQ(arc.At("R_arc_ohm").Number(), family->At(feed).arc.R_arc_ohm) << name;
+    // Shorter arcs and more short circuits a second at each higher feed.
+    const WeldMetrics metrics = ComputeWeldMetrics(log);
+    EXPECT_GT(metrics.sc_rate_per_s, previous_sc_rate_per_s) << name;
+    EXPECT_LT(metrics.t_arc_mean_ms, previous_t_arc_ms) << name;
+    previous_sc_rate_per_s = metrics.sc_rate_per_s;
+    previous_t_arc_ms = metrics.t_arc_mean_ms;
+  }
 }
 
 }  // namespace
