@@ -10,10 +10,14 @@
 // same E_W to the bit.
 //
 // Writes DIR/generated/gain_table.hpp from the design (DIR: the firmware
-// template of this source tree). Exit status: 0 written, unchanged or (with
-// --check) up to date; 2 bad usage or input; 3 the design was refused
-// (missed its spec without --allow-miss, or needs more duty than the
-// converter gives) or, with --check, the header does not match the design.
+// template of this source tree), with the design's gain schedule
+// ($.schedule) when it has one. Exit status: 0 written, unchanged or (with
+// --check) up to date; 2 bad usage or input (among them a schedule point
+// whose controller is not what its gains make under the spec, or differs
+// from $.controller outside the scheduled fields); 3 the design was refused
+// (it or its schedule missed the spec without --allow-miss, the message
+// naming the point or check, or it needs more duty than the converter
+// gives) or, with --check, the header does not match the design.
 
 #include <iostream>
 
@@ -40,7 +44,7 @@ inline void AddCodegenOptions(CLI::App& app, CodegenOptions& options) {
                  "(default: the design's machine, else the template's board)")
       ->check(CLI::ExistingFile);
   app.add_flag("--allow-miss", options.allow_miss,
-               "write the table even if the design misses its spec");
+               "write the table even if the design (or its gain schedule) misses its spec");
   app.add_flag("--check", options.check,
                "write nothing; exit 3 unless the header in the tree matches the design");
   ExcitationRequest& x = options.excitation;
