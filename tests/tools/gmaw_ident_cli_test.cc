@@ -37,6 +37,15 @@ TEST(GmawIdentCli, WithOnlyTheRequiredOptionsTheFitIsThePapersCriterion) {
   EXPECT_TRUE(options.report_path.empty());
 }
 
+TEST(GmawIdentCli, SetPointIsRepeatableAndKeptAsGiven) {
+  const IdentToolOptions options =
+      ParseIdent({kIdentCliLog, "--known", "L_H=1.8e-4,RL_ohm=0.016", "-o", "m.json",
+                  "--set-point", "6.5 m/min", "--set-point", "a.csv=4 m/min"});
+  EXPECT_EQ(options.set_points, (std::vector<std::string>{"6.5 m/min", "a.csv=4 m/min"}));
+  EXPECT_TRUE(ParseIdent({kIdentCliLog, "--known", "L_H=1.8e-4,RL_ohm=0.016", "-o", "m.json"})
+                  .set_points.empty());
+}
+
 TEST(GmawIdentCli, TheIssuesCommandLineSetsEveryChoice) {
   const IdentToolOptions options =
       ParseIdent({kIdentCliLog, kIdentCliLog, "--known", "L_H=2e-4,RL_ohm=0.02", "-o", "m.json", "--validate", kIdentCliLog,

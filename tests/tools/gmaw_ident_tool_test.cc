@@ -18,6 +18,7 @@
 #include "gmaw/log/phase_segmentation.h"
 #include "gmaw/sim/process_simulator.h"
 #include "gmaw/log/weld_log.h"
+#include "gmaw/model/operating_points.h"
 #include "testing/ident_simulated_logs.h"
 #include "testing/scratch_dir.h"
 
@@ -264,6 +265,73 @@ TEST_F(GmawIdentTool, UnitsThatContradictTheHeaderAreBadInput) {
                               "' --units time=ms");
   EXPECT_EQ(outcome.status, 2);
   EXPECT_THAT(outcome.output, HasSubstr("'t_s' is in s by its name, but --units time=ms"));
+}
+
+// Three logs of a procedure: the short circuit of
+// testing::FastCapacitorCircuit, the arc's E_ac rising with the wire feed;
+// the set-point in each log's metadata unless `with_line` is false.
+std::vector<std::string> IdentToolProcedureLogs(const std::filesystem::path& dir, bool with_line) {
+  std::vector<std::string> paths;
+  std::uint64_t seed = 81;
+  for (const double s : {4.0, 7.0, 10.0}) {
+    CircuitModel model = testing::FastCapacitorCircuit();
+    model.arc.E_ac_V = 14.0 + 0.4 * (s - 7.0);
+    ProcessSimulationOptions options;
+    options.duration_s = 0.3;
+    options.seed = seed++;
+    options.acquisition.rate_Hz = 50e3;
+    if (with_line) options.set_point = SetPoint{SetPointVariable::kWireFeedSpeed, s};
+    const std::string path = (dir / (std::string(with_line ? "wfs-" : "bare-") + std::to_string(static_cast<int>(s)) + ".csv")).string();
+    WriteWeldLog(path, SimulateProcess(model, options).log);
+    paths.push_back(path);
+  }
+  return paths;
+}
+
+TEST_F(GmawIdentTool, LogsAtThreeSetPointsGiveAFamilyAndItsReport) {
+  const std::vector<std::string> logs = IdentToolProcedureLogs(dir(), true);
+  const Outcome outcome = Run("'" + logs[0] + "' '" + logs[1] + "' '" + logs[2] + "' " + kKnown +
+                              " -o '" + Path("m.json") + "' --report '" + Path("r.html") + "'");
+  ASSERT_EQ(outcome.status, 0) << outcome.output;
+  EXPECT_THAT(outcome.output, HasSubstr("operating point 7 m/min"));
+  EXPECT_THAT(outcome.output, HasSubstr("shared short-circuit parameters"));
+  const std::optional<ModelFamily> family = ReadModelFamily(Path("m.json"));
+  ASSERT_TRUE(family.has_value());
+  EXPECT_EQ(family->points.size(), 3u);
+  const nlohmann::json json = nlohmann::json::parse(ReadFile(Path("m.json")));
+  EXPECT_EQ(json["set_point"]["value"], 7.0);
+  EXPECT_EQ(json["sources"].size(), 3u);
+  const std::string report = ReadFile(Path("r.html"));
+  EXPECT_THAT(report, HasSubstr("Across the welding procedure"));
+  EXPECT_THAT(report, HasSubstr("E_ac_V against the set-point"));
+  EXPECT_THAT(report, HasSubstr("The shared-parameters tests"));
+}
+
+TEST_F(GmawIdentTool, ALogAtOneSetPointNamesItInTheModel) {
+  const std::vector<std::string> logs = IdentToolProcedureLogs(dir(), false);
+  const Outcome outcome = Run("'" + logs[0] + "' " + kKnown + " -o '" + Path("m.json") +
+                              "' --quiet --set-point '4 m/min'");
+  ASSERT_EQ(outcome.status, 0) << outcome.output;
+  const nlohmann::json json = nlohmann::json::parse(ReadFile(Path("m.json")));
+  EXPECT_EQ(json["set_point"]["value"], 4.0);
+  EXPECT_EQ(json["set_point"]["unit"], "m/min");
+  EXPECT_FALSE(json.contains("operating_points"));
+}
+
+TEST_F(GmawIdentTool, SetPointsThatDisagreeOrMixVariablesAreBadInputNamingTheLogs) {
+  const std::vector<std::string> logs = IdentToolProcedureLogs(dir(), true);
+  const Outcome disagrees = Run("'" + logs[0] + "' " + kKnown + " -o '" + Path("m.json") +
+                                "' --set-point '" + logs[0] + "=6.5 m/min'");
+  EXPECT_EQ(disagrees.status, 2) << disagrees.output;
+  EXPECT_THAT(disagrees.output, HasSubstr(logs[0]));
+  EXPECT_THAT(disagrees.output, HasSubstr("6.5 m/min"));
+  const std::vector<std::string> bare = {IdentToolProcedureLogs(dir(), false)[1]};
+  const Outcome mixed = Run("'" + logs[0] + "' '" + bare[0] + "' " + kKnown + " -o '" +
+                            Path("m.json") + "' --set-point '21.5 V'");
+  EXPECT_EQ(mixed.status, 2) << mixed.output;
+  EXPECT_THAT(mixed.output, HasSubstr(logs[0]));
+  EXPECT_THAT(mixed.output, HasSubstr(bare[0]));
+  EXPECT_FALSE(std::filesystem::exists(Path("m.json")));
 }
 
 }  // namespace
