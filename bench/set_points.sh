@@ -96,7 +96,7 @@ for point in op["points"]:
     for n in names:
         estimate = point[phase[n]]["parameters"][n]
         sd = point[phase[n]]["std_error"][n]
-        print(f"  {s:>5g} {n:<10} {truth[n]:>10.5g} {estimate:>10.5g} "
+        print(f"  {s:>5g} {n:<10} {truth[n]:>10.6g} {estimate:>10.6g} "
               f"{100 * (estimate - truth[n]) / truth[n]:>7.2f}% {100 * sd / truth[n]:>8.2f}%")
 shared = op["shared"]
 print("  degrees: " + ", ".join(f"{n} {op['family'][n]['degree']}" for n in names) +
@@ -125,8 +125,8 @@ for k in range(1, sets + 1):
         worst[n] = max(worst[n], abs(error))
         held[n] += inside
         own = alone[phase[n]]["parameters"][n] if alone else float("nan")
-        print(f"  {k:>3} {n:<10} {truth[n]:>10.5g} {value:>10.5g} {100 * error:>7.3f}%"
-              f" {'yes' if inside else 'no':>7} {own:>10.5g} {100 * (own - truth[n]) / truth[n]:>7.3f}%")
+        print(f"  {k:>3} {n:<10} {truth[n]:>10.6g} {value:>10.6g} {100 * error:>7.3f}%"
+              f" {'yes' if inside else 'no':>7} {own:>10.6g} {100 * (own - truth[n]) / truth[n]:>7.3f}%")
 for n in ("E_ac_V", "R_arc_ohm"):
     verdict = "within" if worst[n] <= target else "NOT within"
     print(f"  {n}: largest |error| {100 * worst[n]:.3f}% over {counted} sets, {verdict} "
