@@ -1,6 +1,6 @@
 #pragma once
 // gmaw-design --model M.json --spec S.json [--machine MC.json] -o D.json [--report R.html]
-//             [--robust | --nominal-only] [--allow-miss]
+//             [--robust | --nominal-only] [--allow-miss] [--grid 4,7,10]
 // gmaw-design --model M.json --spec S.json --evaluate G.json [--json] [--report R.html]
 // gmaw-design --from-logs LOG... --spec S.json [--model M.json] -o D.json [--report R.html]
 // gmaw-design --from-logs LOG... --spec S.json --plan-experiment [--precision 0.01]
@@ -12,7 +12,10 @@
 // same way. Exit status: 0 done; 2 bad usage or input (the file and JSON
 // path named); 3 the design or the given gains miss the spec (nothing is
 // written: the previous design.json and report stay as they were), unless
-// --allow-miss, which writes the design with meets_spec false.
+// --allow-miss, which writes the design with meets_spec false. A model
+// with "operating_points" is designed as a gain schedule (schedule_design.h)
+// on its logged set-points or --grid; it misses when any grid point, any
+// check between them or the set-point ramp does (exit 3).
 
 #include <iostream>
 #include <map>
@@ -81,6 +84,12 @@ inline void AddDesignOptions(CLI::App& app, DesignToolOptions& options) {
           CLI::ignore_case));
   app.add_flag("--json", c.json, "with --evaluate: the verdict as JSON (gmaw-evaluation/1)")
       ->needs(evaluate);
+  app.add_option("--grid", c.grid,
+                 "with a model over the set-point (\"operating_points\"): the gain schedule's "
+                 "grid, e.g. 4,5.5,7,10 (ascending, inside the family's range; default: the "
+                 "logged set-points)")
+      ->delimiter(',')
+      ->excludes(evaluate);
   app.add_option("--report", c.report_path, "also write an HTML report with the figures");
   app.add_flag("--allow-miss", options.allow_miss,
                "write the design and exit 0 even if it (or the given gains) misses the spec");

@@ -338,7 +338,8 @@ void SimulateClosedLoop(const CircuitModel& model, const ControllerConfig& confi
 }
 
 void SimulateClosedLoop(WeldPlant& plant, const ControllerConfig& config,
-                        const ClosedLoopOptions& options, ClosedLoopSimulation* result) {
+                        const ClosedLoopOptions& options, ClosedLoopSimulation* result,
+                        ControlStepObserver* observer) {
   options.Validate();
   if (!controller::ControllerConfigIsValid(config)) {
     throw std::invalid_argument(
@@ -432,8 +433,13 @@ void SimulateClosedLoop(WeldPlant& plant, const ControllerConfig& config,
         adc.Sample(0.0, plant.sensed_current_A(), plant.sensed_voltage_V());
     r.current_saturated += sample.current_saturated;
     r.voltage_saturated += sample.voltage_saturated;
+    if (observer) {
+      observer->BeforeStep(k, t_k, static_cast<float>(sample.i_w_A),
+                           static_cast<float>(sample.u_arc_V), controller);
+    }
     const float command = controller.Step(static_cast<float>(sample.i_w_A),
                                           static_cast<float>(sample.u_arc_V));
+    if (observer) observer->AfterStep(k, t_k, command, controller);
     at_min += command <= e_w_min;
     at_max += command >= e_w_max;
     // 3: the command of `delay` steps ago is applied now.
@@ -455,7 +461,8 @@ void SimulateClosedLoop(WeldPlant& plant, const ControllerConfig& config,
       controller_phase = now;
     }
     recorder.Add(t_k, i_true, u_true,
-                 now == Phase::kArc && controller.reference_A() <= config.arc_floor_current_A);
+                 now == Phase::kArc &&
+                     controller.reference_A() <= controller.config().arc_floor_current_A);
     // The log: i and u as sampled at its instants, E_W the mean of what
     // the source applied over the log interval that begins there (the
     // plant's input, which a point sample of a faster loop's E_W is not).

@@ -7,6 +7,7 @@
 #include "gmaw/design/control_spec.h"
 #include "gmaw/design/design_report.h"
 #include "gmaw/design/plant_transfer_function.h"
+#include "gmaw/model/operating_points.h"
 #include "gmaw/core/errors.h"
 #include "gmaw/core/file_io.h"
 #include "gmaw/core/output_files.h"
@@ -227,6 +228,39 @@ DesignCommandResult RunDesignCommand(const DesignCommandOptions& options,
     gains = ReadGainsFile(options.evaluate_path);
     sources.gains_path = options.evaluate_path;
     sources.gains_sha256 = Sha256OfFile(options.evaluate_path);
+  }
+  // A model over the set-point is designed as a gain schedule.
+  const std::optional<ModelFamily> family = ReadModelFamily(options.model_path);
+  if (!options.grid.empty() && !family) {
+    throw InputError("gmaw-design: --grid: " + options.model_path +
+                     " has no \"operating_points\" (a model at one set-point): no schedule "
+                     "to design");
+  }
+  if (family && !options.evaluating()) {
+    ScheduleOptions schedule_options = options.schedule;
+    schedule_options.design = options.design;
+    // The ramp reads the set-point as the machine's input does.
+    if (sources.machine) {
+      schedule_options.input = SetPointInputOptions::FromMachine(sources.machine->set_point_input);
+    }
+    const std::vector<double> grid = ScheduleGrid(*family, options.grid, "gmaw-design: --grid");
+    result.schedule = DesignSchedule(*family, spec, grid, schedule_options);
+    const ScheduleDesign& schedule = *result.schedule;
+    result.design = ScheduleTopLevelDesign(schedule);
+    const double ms_max = schedule_options.design.pid.max_peak_sensitivity;
+    std::string report;
+    if (!options.report_path.empty()) {
+      HtmlReport html = DesignReport(result.design, sources);
+      AddScheduleSection(html, schedule);
+      report = html.Render();
+    }
+    outputs.Stage(options.output_path,
+                  DumpJson(ScheduleDesignToJson(schedule, sources, ms_max)));
+    if (!options.report_path.empty()) outputs.Stage(options.report_path, report);
+    result.outputs_written = result.design.meets_spec || options.allow_miss;
+    if (result.outputs_written) outputs.Commit();
+    out << result.design.message << "\n";
+    return result;
   }
   // The identification's intervals, for the scenarios (design_scenarios.h).
   ControllerDesignOptions design_options = options.design;

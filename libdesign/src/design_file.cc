@@ -214,6 +214,137 @@ Json EvaluationToJson(const ControllerDesign& evaluation,
   return j;
 }
 
+namespace {
+
+Json FloatNumber(float value) { return JsonNumber(static_cast<double>(value)); }
+
+Json CoefficientsToJson(const controller::PhaseControllerConfig& c) {
+  Json j;
+  j["Kp"] = FloatNumber(c.pid.Kp);
+  j["b_i"] = FloatNumber(c.pid.b_i);
+  j["a_d"] = FloatNumber(c.pid.a_d);
+  j["b_d"] = FloatNumber(c.pid.b_d);
+  j["ramp_A_per_sample"] = FloatNumber(c.ramp_A_per_sample);
+  return j;
+}
+
+Json PhaseDidt(const double (&values)[2]) {
+  Json j;
+  j["short_circuit"] = JsonNumber(values[0]);
+  j["arc"] = JsonNumber(values[1]);
+  return j;
+}
+
+}  // namespace
+
+Json ScheduleToJson(const ScheduleDesign& schedule, double peak_sensitivity_max) {
+  Json j;
+  j["variable"] = SetPointVariableKey(schedule.variable);
+  j["unit"] = SetPointUnit(schedule.variable);
+  j["interpolation"] = "linear in the set-point, each coefficient (gain_schedule.h)";
+  j["grid"] = schedule.grid;
+  Json& points = j["points"] = Json::array();
+  for (const SchedulePoint& point : schedule.points) {
+    const ControllerDesign& d = point.design;
+    Json p;
+    p["set_point"] = point.set_point;
+    const Json model = ModelToJson(d.model, DesignSources{});
+    p["model"]["short_circuit"] = model["short_circuit"];
+    p["model"]["arc"] = model["arc"];
+    p["short_circuit"] = PhaseDesignToJson(d.short_circuit, d.controller.short_circuit);
+    p["arc"] = PhaseDesignToJson(d.arc, d.controller.arc);
+    p["controller"] = ControllerConfigToJson(d.controller);
+    for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
+      p["closed_loop"]["didt_error"][PhaseKey(phase)] =
+          d.closed_loop ? JsonNumber(d.closed_loop->results.phase(phase).didt_error) : Json();
+    }
+    p["closed_loop"]["meets_spec"] = point.closed_loop_meets_spec;
+    p["meets_spec"] = d.meets_spec;
+    p["message"] = d.message;
+    points.push_back(std::move(p));
+  }
+  Json& between = j["between"] = Json::array();
+  for (const BetweenCheck& check : schedule.between) {
+    Json b;
+    b["set_point"] = check.set_point;
+    b["from"] = check.from;
+    b["to"] = check.to;
+    b["weight"] = check.weight;
+    b["coefficients"]["short_circuit"] = CoefficientsToJson(check.coefficients.short_circuit);
+    b["coefficients"]["arc"] = CoefficientsToJson(check.coefficients.arc);
+    b["coefficients"]["arc_floor_current_A"] =
+        FloatNumber(check.coefficients.arc_floor_current_A);
+    for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
+      const BetweenPhaseCheck& c = check.phase(phase);
+      Json& n = b[PhaseKey(phase)];
+      n["settling_time_s"] = JsonNumber(c.settling_time_s);
+      n["peak_sensitivity"] = JsonNumber(c.peak_sensitivity);
+      n["stable"] = c.stable;
+      n["meets_spec"] = c.meets_spec;
+      n["gains"] = PidGainsToJson(c.gains);
+      n["peak_sensitivity_max"] = peak_sensitivity_max;
+    }
+    b["meets_spec"] = check.meets_spec;
+    b["message"] = check.message;
+    between.push_back(std::move(b));
+  }
+  if (schedule.ramp) {
+    const ScheduleRamp& r = *schedule.ramp;
+    Json& ramp = j["ramp"];
+    ramp["from"] = r.from;
+    ramp["to"] = r.to;
+    ramp["duration_s"] = r.duration_s;
+    ramp["didt_error_max"] = PhaseDidt(r.didt_error_max);
+    ramp["e_w_step_max_V"] = r.e_w_step_max_V;
+    ramp["e_w_step_max_at_changes_V"] = r.e_w_step_max_at_changes_V;
+    ramp["gain_changes"] = r.gain_changes;
+    ramp["gain_change_effect_max_V"] = r.gain_change_effect_max_V;
+    ramp["meets_spec"] = r.meets_spec;
+    ramp["input"]["sample_rate_Hz"] = r.input.sample_rate_Hz;
+    ramp["input"]["time_constant_s"] = r.input.time_constant_s;
+    ramp["input"]["deadband"] = r.input.deadband;
+    ramp["didt_tolerance"] = r.didt_tolerance;
+    ramp["target_didt_A_per_s"] = PhaseDidt(r.target_didt_A_per_s);
+    ramp["plant_updates"] = r.plant_updates;
+    Json& windows = ramp["windows"] = Json::array();
+    for (const RampWindow& w : r.windows) {
+      Json n;
+      n["start_s"] = w.start_s;
+      n["end_s"] = w.end_s;
+      n["set_point"] = {w.set_point_start, w.set_point_end};
+      n["phases"]["short_circuit"] = w.phases[0];
+      n["phases"]["arc"] = w.phases[1];
+      n["didt_A_per_s"] = PhaseDidt(w.didt_A_per_s);
+      n["didt_error"] = PhaseDidt(w.didt_error);
+      windows.push_back(std::move(n));
+    }
+    ramp["message"] = r.message;
+  }
+  j["meets_spec"] = schedule.meets_spec;
+  j["message"] = schedule.message;
+  return j;
+}
+
+ControllerDesign ScheduleTopLevelDesign(const ScheduleDesign& schedule) {
+  ControllerDesign top = schedule.points.at(schedule.centre_index).design;
+  top.meets_spec = top.meets_spec && schedule.meets_spec;
+  top.message = top.message + "\n" + schedule.message;
+  return top;
+}
+
+Json ScheduleDesignToJson(const ScheduleDesign& schedule, const DesignSources& sources,
+                          double peak_sensitivity_max) {
+  const ControllerDesign top = ScheduleTopLevelDesign(schedule);
+  Json j = DesignToJson(top, sources);
+  // "schedule" before the verdict, which closes the document.
+  j.erase("meets_spec");
+  j.erase("message");
+  j["schedule"] = ScheduleToJson(schedule, peak_sensitivity_max);
+  j["meets_spec"] = top.meets_spec;
+  j["message"] = top.message;
+  return j;
+}
+
 void WriteDesignFile(const std::string& path, const ControllerDesign& design,
                      const DesignSources& sources) {
   WriteFileAtomically(path, DumpJson(DesignToJson(design, sources)));
@@ -222,7 +353,7 @@ void WriteDesignFile(const std::string& path, const ControllerDesign& design,
 void RejectUnknownDesignKeys(const JsonNode& root) {
   RejectUnknownKeys(root, {"schema", "generator", "description", "model", "spec", "machine",
                            "short_circuit", "arc", "controller", "closed_loop", "robustness",
-                           "robust", "method", "vrft", "meets_spec", "message"});
+                           "robust", "method", "vrft", "schedule", "meets_spec", "message"});
   if (const auto model = root.Find("model")) {
     RejectUnknownKeys(*model, {"path", "sha256", "known", "short_circuit", "arc"});
   }

@@ -698,4 +698,154 @@ void AddVrftSection(HtmlReport& report, const VrftDesign& vrft,
 }
 
 
+Figure ScheduleGainsFigure(const ScheduleDesign& schedule, Phase phase) {
+  const std::string unit = SetPointUnit(schedule.variable);
+  Figure figure;
+  FigurePanel kp, ti, td;
+  kp.title = std::string(PhaseName(phase)) + ": the schedule's gains against the set-point";
+  for (FigurePanel* panel : {&kp, &ti, &td}) panel->x_label = std::string("set-point (") + unit + ")";
+  kp.y_label = "Kp (V/A)";
+  ti.y_label = "Ti (us)";
+  td.y_label = "Td (us)";
+  FigureSeries grid_kp{"grid points (designed)", {}, {}, "linespoints lw 1.5 pt 7 ps 0.9"};
+  FigureSeries grid_ti = grid_kp, grid_td = grid_kp;
+  for (const SchedulePoint& point : schedule.points) {
+    const PidGains& g = point.design.phase(phase).gains;
+    grid_kp.x.push_back(point.set_point);
+    grid_kp.y.push_back(g.Kp);
+    grid_ti.x.push_back(point.set_point);
+    grid_ti.y.push_back(g.Ti_s * 1e6);
+    grid_td.x.push_back(point.set_point);
+    grid_td.y.push_back(g.Td_s * 1e6);
+  }
+  FigureSeries pass{"between, meets the spec", {}, {}, "points pt 6 ps 1.1"};
+  FigureSeries miss{"between, misses", {}, {}, "points pt 2 ps 1.4 lw 2"};
+  FigureSeries pass_ti = pass, pass_td = pass, miss_ti = miss, miss_td = miss;
+  for (const BetweenCheck& check : schedule.between) {
+    const BetweenPhaseCheck& c = check.phase(phase);
+    const bool ok = c.meets_spec;
+    FigureSeries& a = ok ? pass : miss;
+    FigureSeries& b = ok ? pass_ti : miss_ti;
+    FigureSeries& d = ok ? pass_td : miss_td;
+    a.x.push_back(check.set_point);
+    a.y.push_back(c.gains.Kp);
+    b.x.push_back(check.set_point);
+    b.y.push_back(c.gains.Ti_s * 1e6);
+    d.x.push_back(check.set_point);
+    d.y.push_back(c.gains.Td_s * 1e6);
+  }
+  kp.series = {grid_kp, pass, miss};
+  ti.series = {grid_ti, pass_ti, miss_ti};
+  td.series = {grid_td, pass_td, miss_td};
+  for (FigurePanel* panel : {&kp, &ti, &td}) {
+    std::vector<FigureSeries> kept;
+    for (FigureSeries& series : panel->series) {
+      if (!series.x.empty()) kept.push_back(std::move(series));
+    }
+    panel->series = std::move(kept);
+  }
+  figure.panels = {kp, ti, td};
+  figure.panel_height_px = 240;
+  return figure;
+}
+
+Figure ScheduleRampFigure(const ScheduleDesign& schedule) {
+  if (!schedule.ramp) throw std::invalid_argument("ScheduleRampFigure: the schedule has no ramp");
+  const ScheduleRamp& ramp = *schedule.ramp;
+  FigurePanel panel;
+  panel.title = "dI/dt along the set-point ramp, per window of the ramp";
+  panel.x_label = std::string("set-point at the window's middle (") +
+                  SetPointUnit(schedule.variable) + ")";
+  panel.y_label = "dI/dt error (%)";
+  for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
+    const int p = phase == Phase::kShortCircuit ? 0 : 1;
+    FigureSeries series{PhaseName(phase), {}, {}, "linespoints lw 1.5 pt 7 ps 0.8"};
+    for (const RampWindow& w : ramp.windows) {
+      if (!std::isfinite(w.didt_error[p])) continue;
+      series.x.push_back(0.5 * (w.set_point_start + w.set_point_end));
+      series.y.push_back(w.didt_error[p] * 100);
+    }
+    if (!series.x.empty()) panel.series.push_back(std::move(series));
+  }
+  for (const double sign : {1.0, -1.0}) {
+    panel.series.push_back({sign > 0 ? "tolerance" : "",
+                            {ramp.from, ramp.to},
+                            {sign * ramp.didt_tolerance * 100, sign * ramp.didt_tolerance * 100},
+                            "lines lw 1 dt 2 lc rgb '#c62828'"});
+  }
+  Figure figure;
+  figure.panels = {panel};
+  return figure;
+}
+
+void AddScheduleSection(HtmlReport& report, const ScheduleDesign& schedule) {
+  const std::string unit = SetPointUnit(schedule.variable);
+  report.AddHeading("Gain schedule over the set-point");
+  report.AddParagraph(
+      "The controller designed at each grid point on the model family's model there; between "
+      "the points the firmware runs the linear interpolation of every coefficient "
+      "(gain_schedule.h), judged here with the very float coefficients on the family's model "
+      "at that set-point; and the ramp of the set-point over the family's range in the "
+      "switched closed loop, the plant following the set-point and the controller the "
+      "firmware's scheduled one. The top of this report is the design at the grid point "
+      "nearest the family's centre.");
+  if (!schedule.meets_spec) report.AddWarning(schedule.message);
+  auto us = [](double v) {
+    if (!std::isfinite(v)) return std::string("never");
+    char text[32];
+    std::snprintf(text, sizeof text, "%.4g", v * 1e6);
+    return std::string(text);
+  };
+  auto fixed = [](double v, const char* format) {
+    if (!std::isfinite(v)) return std::string("-");
+    char text[32];
+    std::snprintf(text, sizeof text, format, v);
+    return std::string(text);
+  };
+  std::vector<std::vector<std::string>> points;
+  for (const SchedulePoint& point : schedule.points) {
+    const ControllerDesign& d = point.design;
+    std::vector<std::string> row = {fixed(point.set_point, "%g")};
+    for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
+      const PhaseDesign& p = d.phase(phase);
+      row.push_back(fixed(p.gains.Kp, "%.4g"));
+      row.push_back(us(std::max(p.discrete_loop.settling_time_from_response_s,
+                                p.discrete_loop.settling_time_after_switch_s)));
+      row.push_back(d.closed_loop ? fixed(d.closed_loop->results.phase(phase).didt_error * 100,
+                                          "%.2f")
+                                  : "-");
+    }
+    row.push_back(d.meets_spec ? "yes" : "no");
+    points.push_back(std::move(row));
+  }
+  report.AddTable({"set-point (" + unit + ")", "short circuit Kp", "short circuit settles (us)",
+                   "short circuit dI/dt error (%)", "arc Kp", "arc settles (us)",
+                   "arc dI/dt error (%)", "meets spec"},
+                  points);
+  std::vector<std::vector<std::string>> between;
+  for (const BetweenCheck& check : schedule.between) {
+    between.push_back({fixed(check.set_point, "%g"), fixed(check.weight, "%g"),
+                       us(check.short_circuit.settling_time_s),
+                       fixed(check.short_circuit.peak_sensitivity, "%.3f"),
+                       us(check.arc.settling_time_s), fixed(check.arc.peak_sensitivity, "%.3f"),
+                       check.meets_spec ? "yes" : "no"});
+  }
+  report.AddTable({"set-point (" + unit + ")", "w", "short circuit settles (us)",
+                   "short circuit Ms", "arc settles (us)", "arc Ms", "meets spec"},
+                  between);
+  for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
+    report.AddFigure(ScheduleGainsFigure(schedule, phase),
+                     std::string(PhaseName(phase)) +
+                         ": Kp, Ti and Td against the set-point; the grid points' designs "
+                         "joined, the interpolated coefficients' gains between them marked by "
+                         "their check");
+  }
+  if (schedule.ramp) {
+    report.AddParagraph(schedule.ramp->message);
+    report.AddFigure(ScheduleRampFigure(schedule),
+                     "dI/dt error per phase (gmaw-metrics on the log) in each window of the "
+                     "ramp, against the tolerance");
+  }
+}
+
 }  // namespace gmaw

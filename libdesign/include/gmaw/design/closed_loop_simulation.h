@@ -76,6 +76,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "gmaw/controller/switched_current_controller.h"
 #include "gmaw/design/controller_config.h"
 #include "gmaw/sim/acquisition.h"
 #include "gmaw/model/circuit_model.h"
@@ -200,8 +201,25 @@ void SimulateClosedLoop(const CircuitModel& model,
 // process (physical_process.h): the plant starts at t = 0 in the arc at
 // options.initial_current_A; options.transfer and plant_substeps' role
 // for the transfer are the plant's business (each substep is one Advance).
+//
+// `observer`, when given, is called around every control step: before it
+// (where the firmware's main loop may hand the controller new gains,
+// SwitchedCurrentController::SetGains, as a gain schedule does) and after
+// it with the command.
+class ControlStepObserver {
+ public:
+  virtual ~ControlStepObserver() = default;
+  // Before step k, at t_k = k / control_rate_Hz, with the samples the
+  // step is about to take (i_k, u_k as the ADC gives them).
+  virtual void BeforeStep(std::size_t k, double t_s, float i_sample_A, float u_sample_V,
+                          controller::SwitchedCurrentController& controller) = 0;
+  // After step k: E_W,cmd,k (before the computation delay).
+  virtual void AfterStep(std::size_t k, double t_s, float e_w_command_V,
+                         const controller::SwitchedCurrentController& controller) = 0;
+};
 void SimulateClosedLoop(WeldPlant& plant, const ControllerConfig& controller,
-                        const ClosedLoopOptions& options, ClosedLoopSimulation* result);
+                        const ClosedLoopOptions& options, ClosedLoopSimulation* result,
+                        ControlStepObserver* observer = nullptr);
 
 // The results as design.json records them ($.closed_loop.results): units
 // in the keys, NaN as null.

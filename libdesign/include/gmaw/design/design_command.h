@@ -2,7 +2,7 @@
 // What gmaw-design does, from file names to files written, so that the
 // tool is a parser and one call:
 //
-//   gmaw-design --model M.json --spec S.json -o D.json [--report R.html]
+//   gmaw-design --model M.json --spec S.json -o D.json [--report R.html] [--grid 4,7,10]
 //   gmaw-design --model M.json --spec S.json --evaluate G.json [--json]
 //   gmaw-design --from-logs LOG... --spec S.json [--model M.json] -o D.json
 //
@@ -31,6 +31,7 @@
 
 #include "gmaw/design/controller_design.h"
 #include "gmaw/design/design_file.h"
+#include "gmaw/design/schedule_design.h"
 #include "gmaw/design/vrft_design.h"
 
 namespace gmaw {
@@ -58,6 +59,14 @@ struct DesignCommandOptions {
   // (vrft_design.h PlanExperiment) and write nothing.
   bool plan_experiment = false;
   double precision = 0.01;
+  // A model with "operating_points" (a family over the set-point) is
+  // designed as a gain schedule (schedule_design.h) on `grid` (--grid;
+  // empty: the family's logged set-points); InputError (exit 2) for a
+  // grid on a model without a family, or one ScheduleGrid refuses. The
+  // ramp reads the set-point as --machine's set_point_input says (its
+  // defaults without a machine).
+  std::vector<double> grid;
+  ScheduleOptions schedule;  // its `design` is `design` above
 
   bool evaluating() const { return !evaluate_path.empty(); }
   bool from_logs() const { return !vrft_log_paths.empty(); }
@@ -68,7 +77,8 @@ struct DesignCommandOptions {
 };
 
 struct DesignCommandResult {
-  ControllerDesign design;
+  ControllerDesign design;  // of a schedule: the top level (ScheduleTopLevelDesign)
+  std::optional<ScheduleDesign> schedule;
   std::optional<VrftDesign> vrft;  // --from-logs
   std::optional<ExperimentPlan> plan;  // --plan-experiment
   DesignSources sources;

@@ -53,6 +53,7 @@
 #include "gmaw/design/controller_config.h"
 #include "gmaw/design/controller_design.h"
 #include "gmaw/design/pid_gains.h"
+#include "gmaw/design/schedule_design.h"
 #include "gmaw/model/machine.h"
 
 namespace gmaw {
@@ -80,6 +81,38 @@ nlohmann::ordered_json DesignToJson(const ControllerDesign& design,
                                     const DesignSources& sources);
 nlohmann::ordered_json EvaluationToJson(const ControllerDesign& evaluation,
                                         const DesignSources& sources);
+
+// A gain schedule's design.json (schedule_design.h): the design at the grid
+// point nearest the family's centre at the top level, its verdict the
+// schedule's (meets_spec false when any point, check between or the ramp
+// misses, the message naming which), and
+//   "schedule": { "variable", "unit", "interpolation", "grid",
+//     "points": [ { "set_point", "model": {short_circuit, arc: {parameters}},
+//                   "short_circuit", "arc": <PhaseDesignToJson>,
+//                   "controller": <ControllerConfigToJson>,
+//                   "closed_loop": { "didt_error": {short_circuit, arc}, "meets_spec" },
+//                   "meets_spec", "message" }, ... ],
+//     "between": [ { "set_point", "from", "to", "weight",
+//                    "coefficients": { "short_circuit" | "arc": {Kp, b_i, a_d, b_d,
+//                                      ramp_A_per_sample}, "arc_floor_current_A" },
+//                    "short_circuit" | "arc": { "settling_time_s", "peak_sensitivity",
+//                                               "stable", "meets_spec", "gains",
+//                                               "peak_sensitivity_max" },
+//                    "meets_spec", "message" }, ... ],
+//     "ramp": { "from", "to", "duration_s", "didt_error_max": {short_circuit, arc},
+//               "e_w_step_max_V", "e_w_step_max_at_changes_V", "gain_changes",
+//               "meets_spec", "gain_change_effect_max_V", "input": {sample_rate_Hz, time_constant_s, deadband},
+//               "didt_tolerance", "target_didt_A_per_s", "windows": [...],
+//               "plant_updates", "message" },
+//     "meets_spec", "message" }
+// (docs/drafts/set_points_contract.md).
+nlohmann::ordered_json ScheduleToJson(const ScheduleDesign& schedule, double peak_sensitivity_max);
+nlohmann::ordered_json ScheduleDesignToJson(const ScheduleDesign& schedule,
+                                            const DesignSources& sources,
+                                            double peak_sensitivity_max);
+// The top-level design of a schedule: the centre point's, with the
+// schedule's verdict.
+ControllerDesign ScheduleTopLevelDesign(const ScheduleDesign& schedule);
 
 // DesignToJson, written atomically.
 void WriteDesignFile(const std::string& path, const ControllerDesign& design,

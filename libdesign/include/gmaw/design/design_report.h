@@ -18,6 +18,7 @@
 #include "gmaw/design/controller_design.h"
 #include "gmaw/design/design_file.h"
 #include "gmaw/design/pid_design.h"
+#include "gmaw/design/schedule_design.h"
 #include "gmaw/design/time_response.h"
 #include "gmaw/design/vrft_design.h"
 #include "gmaw/report/gnuplot_figure.h"
@@ -56,6 +57,17 @@ void AddDesignSummary(HtmlReport& report, const ControllerDesign& design);
 // beside `model_based` (the model's own design) when given.
 void AddVrftSection(HtmlReport& report, const VrftDesign& vrft, const ControllerDesign* verified,
                     const ControllerDesign* model_based);
+
+// A gain schedule (schedule_design.h): the verdict per grid point, the
+// checks between them and the ramp; figures of Kp, Ti and Td per phase
+// against the set-point (the grid points' designs, the interpolated
+// coefficients' gains between them, the between-checks marked, a miss
+// apart), and of the ramp's dI/dt error per phase in its windows along
+// the ramp with the tolerance.
+Figure ScheduleGainsFigure(const ScheduleDesign& schedule, Phase phase);
+// Throws std::invalid_argument if the schedule carries no ramp.
+Figure ScheduleRampFigure(const ScheduleDesign& schedule);
+void AddScheduleSection(HtmlReport& report, const ScheduleDesign& schedule);
 
 // The whole page: verdict, per-phase tables, every figure above.
 HtmlReport DesignReport(const ControllerDesign& design,

@@ -8,6 +8,7 @@
 // (physical_process.h).
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -70,6 +71,15 @@ class CircuitWeldPlant final : public WeldPlant {
                std::vector<SwitchingInstant>* switches) override;
   double SteadyArcSourceVoltage_V(double current_A) const override;
 
+  // The circuit's parameters changed at the present instant (the known
+  // values and the phases' parameters; the state, the phase, the metal
+  // transfer and the time carried over: the current and the capacitor's
+  // voltage are continuous). Throws std::invalid_argument for an invalid
+  // model.
+  void SetModel(const CircuitModel& model);
+  const CircuitModel& model() const { return model_; }
+  double time_s() const { return t_s_; }
+
  private:
   CircuitModel model_;
   SwitchedPlant plant_;
@@ -77,6 +87,44 @@ class CircuitWeldPlant final : public WeldPlant {
   double step_s_;
   double t_s_ = 0;
   double peak_A_;
+};
+
+// The switched circuit across a welding procedure whose set-point moves
+// (a wire-feed ramp): its parameters are `model_at(t)` (e.g. a model
+// family at the set-point of the instant, operating_points.h), taken at
+// t = 0 and then at the first Advance at or after each instant
+// k update_period_s, the state carried over (CircuitWeldPlant::SetModel).
+// Held between updates: with the set-point input's 1 kHz sampling a ramp
+// of 6 m/min over 0.5 s moves the parameters by 1/500 of the family's
+// range per update.
+class SetPointWeldPlant final : public WeldPlant {
+ public:
+  using ModelAt = std::function<CircuitModel(double t_s)>;
+  // Throws std::invalid_argument unless update_period_s is finite and > 0.
+  SetPointWeldPlant(ModelAt model_at, double update_period_s,
+                    const MetalTransferOptions& transfer, std::uint64_t transfer_seed,
+                    double initial_current_A, double step_s);
+
+  double current_A() const override { return plant_.current_A(); }
+  double joint_voltage_V() const override { return plant_.joint_voltage_V(); }
+  double sensed_current_A() const override { return plant_.sensed_current_A(); }
+  double sensed_voltage_V() const override { return plant_.sensed_voltage_V(); }
+  Phase phase() const override { return plant_.phase(); }
+  double peak_current_A() const override { return plant_.peak_current_A(); }
+  void Advance(double e_w_V, double t_end_s,
+               std::vector<SwitchingInstant>* switches) override;
+  double SteadyArcSourceVoltage_V(double current_A) const override {
+    return plant_.SteadyArcSourceVoltage_V(current_A);
+  }
+  const CircuitModel& model() const { return plant_.model(); }
+  std::size_t updates() const { return updates_; }  // models taken after t = 0
+
+ private:
+  ModelAt model_at_;
+  double update_period_s_;
+  CircuitWeldPlant plant_;
+  std::uint64_t next_update_ = 1;
+  std::size_t updates_ = 0;
 };
 
 }  // namespace gmaw
