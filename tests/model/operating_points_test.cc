@@ -134,6 +134,29 @@ TEST(ModelFamily, TakesTheLowestDegreeTheErrorsAllow) {
   EXPECT_EQ(OpFit(two).parameters[kOpRarc].degree, 1);
 }
 
+TEST(ModelFamily, TakesALowerDegreeWhereTheChosenOneLeavesTheModelsRanges) {
+  // R2 at its bound at one point, tiny at the two others, each "precise":
+  // the parabola through them and the line both go below zero on the range.
+  std::vector<OperatingPoint> points;
+  for (const double s : {4.0, 7.0, 10.0}) {
+    points.push_back(OpPoint(s, OpLineAndParabola, 1e-3));
+    points.back().estimates[1].value = s == 4.0 ? 10.0 : 0.001;
+    points.back().estimates[1].std_error = 1e-4;
+  }
+  const ModelFamily family = OpFit(points);
+  EXPECT_EQ(family.parameters[1].degree, 0);
+  for (const double s : {4.0, 5.0, 8.0, 10.0}) EXPECT_GT(family.At(s).short_circuit.R2_ohm, 0);
+  // And it reads back.
+  const JsonDocument document = JsonDocument::Parse(
+      nlohmann::json{{"operating_points", nlohmann::json::parse(DumpJson(ModelFamilyToJson(family)))}}
+          .dump(),
+      "model.json");
+  EXPECT_EQ(ModelFamilyFromJson(document.root().At("operating_points"), SourceParameters{})
+                .parameters[1]
+                .degree,
+            0);
+}
+
 TEST(ModelFamily, GivesIntervalsFromThePointsErrorsScaledByTheirScatter) {
   // A constant from three equal errors: sigma / sqrt(3) when the points
   // agree, sqrt(chi^2 / dof) times that when they scatter more.

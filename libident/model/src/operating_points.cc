@@ -131,19 +131,6 @@ ParameterFamily FitPolynomial(const std::vector<double>& x, const std::vector<do
   return family;
 }
 
-// The lowest degree whose residual is consistent with the errors, else the highest.
-ParameterFamily ChooseDegree(const std::vector<double>& x, const std::vector<double>& y,
-                             const std::vector<double>& sigma) {
-  const int max_degree = std::min(kFamilyMaxDegree, static_cast<int>(x.size()) - 1);
-  ParameterFamily family;
-  for (int degree = 0; degree <= max_degree; ++degree) {
-    family = FitPolynomial(x, y, sigma, degree);
-    const double p_value = family.dof > 0 ? ChiSquareSurvival(family.chi2, family.dof) : 1.0;
-    if (p_value >= kFamilyDegreePValue) break;
-  }
-  return family;
-}
-
 // The family's lowest and highest value over x in [-1, 1].
 std::pair<double, double> Extremes(const ParameterFamily& family) {
   std::vector<double> xs = {-1, 0, 1};
@@ -157,6 +144,25 @@ std::pair<double, double> Extremes(const ParameterFamily& family) {
     hi = std::max(hi, family.Value(x));
   }
   return {lo, hi};
+}
+
+// The lowest degree whose residual is consistent with the errors, else the
+// highest; then, while the polynomial leaves `range` somewhere over the
+// logged set-points, the degree below (degree 0, the weighted mean of
+// values inside the range, always stays inside it).
+ParameterFamily ChooseDegree(const std::vector<double>& x, const std::vector<double>& y,
+                             const std::vector<double>& sigma, const ParameterRange& range) {
+  const int max_degree = std::min(kFamilyMaxDegree, static_cast<int>(x.size()) - 1);
+  int degree = 0;
+  for (; degree < max_degree; ++degree) {
+    const ParameterFamily family = FitPolynomial(x, y, sigma, degree);
+    if (ChiSquareSurvival(family.chi2, family.dof) >= kFamilyDegreePValue) break;
+  }
+  for (;; --degree) {
+    ParameterFamily family = FitPolynomial(x, y, sigma, degree);
+    const auto [lo, hi] = Extremes(family);
+    if (degree == 0 || (lo >= range.lo && hi <= range.hi)) return family;
+  }
 }
 
 std::string RangeText(const ModelFamily& family) {
@@ -416,7 +422,7 @@ ModelFamily FitModelFamily(SetPointVariable variable, const SourceParameters& kn
                             ? short_circuit_shared.shared
                             : arc_shared.shared;
     if (!shared) {
-      family.parameters[i] = ChooseDegree(x, y, sigma);
+      family.parameters[i] = ChooseDegree(x, y, sigma, RangeOf(i));
       continue;
     }
     // Degree 0: the weighted mean of the points, or the joint fit itself

@@ -20,7 +20,11 @@
 // points scatter more than their own errors say). d is the lowest degree
 // in 0 .. min(2, K - 1) (K points) whose weighted residual chi^2 is
 // consistent with the errors (p-value >= kFamilyDegreePValue), else the
-// highest. A phase whose parameters the shared-parameters test finds
+// highest; and, should that polynomial leave kCircuitModelRanges anywhere
+// over [s_min, s_max] (an undetermined parameter's wild points), the next
+// lower degree that stays inside (degree 0, a weighted mean of values
+// inside the range, always does), so that every family written is read
+// back. A phase whose parameters the shared-parameters test finds
 // common to every point (SharedParametersTest) takes degree 0 at the
 // joint fit over every point's logs.
 //
