@@ -346,7 +346,7 @@ Figure FamilyFigure(const ModelFamily& family, int index) {
                                    ? "wire feed speed ("
                                    : "voltage set-point (") + unit + ")";
   const ParameterFamily& curve = family.parameters[index];
-  FigurePanel panel{std::string(FamilyParameterName(index)) + " across the procedure: family of degree " +
+  FigurePanel panel{ParameterAxis(index) + " across the procedure: family of degree " +
                         std::to_string(curve.degree),
                     x_label, ParameterAxis(index), {}, {}, {}, false, false, false, {}};
   FigureSeries band{"family, 95 % band", {}, {},

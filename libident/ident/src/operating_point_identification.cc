@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -40,6 +41,9 @@ std::optional<SetPoint> SetPointOf(const WeldLog& log, const SetPointFlags& flag
   return flags.every;
 }
 
+// The normal distribution's two-sided 95 % quantile.
+constexpr double kZ95 = 1.96;
+
 // The standard error a family's fit can weigh: the point's, or the value
 // itself where the data left it undetermined.
 double UsableStdError(const ParameterEstimate& estimate) {
@@ -53,9 +57,9 @@ PointEstimate ToPointEstimate(const ParameterEstimate& estimate) {
   point.value = estimate.value;
   point.std_error = UsableStdError(estimate);
   point.ci95_low = std::isfinite(estimate.ci95_low) ? estimate.ci95_low
-                                                      : estimate.value - 1.96 * point.std_error;
+                                                      : estimate.value - kZ95 * point.std_error;
   point.ci95_high = std::isfinite(estimate.ci95_high) ? estimate.ci95_high
-                                                        : estimate.value + 1.96 * point.std_error;
+                                                        : estimate.value + kZ95 * point.std_error;
   return point;
 }
 
@@ -331,12 +335,22 @@ ModelIdentification TopLevelIdentification(const OperatingPointsIdentification& 
     for (ParameterEstimate& e : phase->parameters) {
       for (int index = 0; index < kFamilyParameterCount; ++index) {
         if (e.name != FamilyParameterName(index)) continue;
+        // The family's value and standard error there; the interval in
+        // ln(theta) as the identification's own (always positive, as a
+        // reader of one model expects: the family's linear one may cross
+        // zero where a point leaves a parameter undetermined).
         const PointEstimate at = family.Estimate(index, family.centre());
         e.value = at.value;
         e.std_error = at.std_error;
-        e.relative_std_error = at.value != 0 ? at.std_error / std::abs(at.value) : e.relative_std_error;
-        e.ci95_low = at.ci95_low;
-        e.ci95_high = at.ci95_high;
+        if (at.value > 0 && std::isfinite(at.std_error)) {
+          e.relative_std_error = at.std_error / at.value;
+          e.ci95_low = at.value * std::exp(-kZ95 * e.relative_std_error);
+          e.ci95_high = at.value * std::exp(kZ95 * e.relative_std_error);
+        } else {
+          e.relative_std_error = std::numeric_limits<double>::quiet_NaN();
+          e.ci95_low = at.ci95_low;
+          e.ci95_high = at.ci95_high;
+        }
       }
     }
   }

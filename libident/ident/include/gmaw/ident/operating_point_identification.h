@@ -114,7 +114,9 @@ OperatingPointsIdentification IdentifyOperatingPoints(const std::vector<WeldLog>
 
 // The one model a single-model reader sees: the family at its centre
 // (family.At(centre())) as the parameters, each parameter's standard error
-// and 95 % interval the family's there; the phases' fit, residuals,
+// the family's there, its 95 % interval exp(ln theta -/+ 1.96 sd) with
+// sd = std_error / theta as the identification's own (always positive;
+// a shared phase's is then its joint fit's); the phases' fit, residuals,
 // diagnosis, solver and warnings those of the centre point's fit; the
 // sources and segments of every log; the MSE of both phases pooled over
 // every point's own fit; the agreement of every point's logs within their
