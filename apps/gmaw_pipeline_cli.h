@@ -40,6 +40,10 @@ inline void AddPipelineOptions(CLI::App& app, PipelineCommandOptions& options) {
   app.add_option("--known", options.known,
                  "the source's L and R_L (with its cable), e.g. L_H=1.8e-4,RL_ohm=0.016: "
                  "required with your own logs (the sample log's are its model's)");
+  app.add_option("--set-point", options.pipeline.set_points,
+                 "the set-point of the logs without a `# set_point:` line (\"6.5 m/min\", or "
+                 "\"21.5 V\"), or of one log (\"LOG=6.5 m/min\"); repeatable. Logs at two or more "
+                 "set-points give a model family and a gain schedule over it");
   app.add_option("--spec", options.pipeline.spec_path, "spec.json (default: data/spec-paper.json)")
       ->check(CLI::ExistingFile);
   app.add_option("--machine", options.pipeline.machine_path,

@@ -276,10 +276,18 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
              request.log_paths = options.log_paths;
              request.known = *options.known;
              request.read = options.log_options;
+             request.set_points = options.set_points;
              request.model_path = staging.File("model.json");
              run.identification = RunIdentification(request);
              const CircuitModel& model = run.identification.identification.model;
              std::ostringstream message;
+             if (run.identification.operating_points) {
+               const ModelFamily& family = run.identification.operating_points->family;
+               message << family.points.size() << " operating points from "
+                       << FormatSetPoint({family.variable, family.min_set_point()}) << " to "
+                       << FormatSetPoint({family.variable, family.max_set_point()})
+                       << ", a family of each parameter; at the centre: ";
+             }
              message << "R1 " << model.short_circuit.R1_ohm << " ohm, R2 "
                      << model.short_circuit.R2_ohm << " ohm, C " << model.short_circuit.C_F
                      << " F; R_arc " << model.arc.R_arc_ohm << " ohm, E_ac " << model.arc.E_ac_V

@@ -71,10 +71,12 @@ CircuitModel ReadCircuitModel(const std::string& path) {
   model.arc.R_arc_ohm =
       read(arc, "R_arc_ohm", r.resistance_min_ohm, r.resistance_max_ohm, "ohm");
   model.arc.E_ac_V = read(arc, "E_ac_V", 0, r.E_ac_max_V, "V");
-  // Every key gmaw-ident writes (ident/model_file.h) and "description".
+  // Every key gmaw-ident writes (ident/model_file.h) and "description";
+  // "set_point" and "operating_points" (the family across the procedure,
+  // operating_points.h) are read by ReadModelFamily.
   RejectUnknownKeys(root, {"schema", "description", "known", "short_circuit", "arc", "fit",
                            "identification", "sources", "validation", "verdict",
-                           "statistics"});
+                           "statistics", "set_point", "operating_points"});
   RejectUnknownKeys(known, {"L_H", "RL_ohm"});
   for (const char* phase : {"short_circuit", "arc"}) {
     RejectUnknownKeys(root.At(phase),

@@ -50,6 +50,12 @@ struct PipelineOptions {
   // InputError without them); the sample log's are its model's
   // (<data>/model-paper.json).
   std::optional<SourceParameters> known;
+  // --set-point: "6.5 m/min" for every log without a `# set_point:` line,
+  // "LOG=6.5 m/min" for one log. Logs at two or more set-points are
+  // identified per operating point and as a family (model.json's
+  // "operating_points"), and the design is a gain schedule over it, which
+  // the firmware interpolates (docs/INTERFACES.md, "Set-points").
+  std::vector<std::string> set_points;
   std::string spec_path;               // default: <data>/spec-paper.json
   // machine.json (gmaw/model/machine.h): the source's L and R_L when
   // `known` is not given (both given, they must agree), the converter,
