@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "gmaw/core/chi_square.h"
 #include "gmaw/core/errors.h"
