@@ -65,6 +65,14 @@ TEST_F(SetPointSimulation, SimulatesTheFamilysModelAtTheSetPoint) {
             expected.arc.E_ac_V);
 }
 
+TEST_F(SetPointSimulation, SimulatesAFamilysTopLevelModelWithoutASetPoint) {
+  const ProcessSimulation simulation =
+      SimulateProcessToFiles(kSpsFamilyPath, Options(""), Path("weld.csv"), "");
+  EXPECT_EQ(simulation.truth.model.arc.E_ac_V, 11.0);
+  EXPECT_EQ(simulation.truth.model.arc.R_arc_ohm, 0.088);
+  EXPECT_EQ(ReadWeldLog(Path("weld.csv")).Metadata("set_point"), "");
+}
+
 TEST_F(SetPointSimulation, RefusesASetPointOutsideTheFamilyNamingTheRange) {
   const std::string error = testing::InputErrorOf([&] {
     SimulateProcessToFiles(kSpsFamilyPath, Options("12 m/min"), Path("weld.csv"), "");
