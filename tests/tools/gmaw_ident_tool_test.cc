@@ -334,5 +334,19 @@ TEST_F(GmawIdentTool, SetPointsThatDisagreeOrMixVariablesAreBadInputNamingTheLog
   EXPECT_FALSE(std::filesystem::exists(Path("m.json")));
 }
 
+TEST_F(GmawIdentTool, AFamilysValidationLogIsScoredAtItsSetPointInsideTheRange) {
+  const std::vector<std::string> logs = IdentToolProcedureLogs(dir(), true);
+  const std::string fit = "'" + logs[0] + "' '" + logs[2] + "' " + kKnown + " -o '" + Path("m.json") + "'";
+  const Outcome outside = Run(fit + " --validate '" + logs[1] + "' --set-point '" + logs[1] +
+                              "=7 m/min' --validate '" + kIdentToolLog + "' --set-point '12 m/min'");
+  EXPECT_EQ(outside.status, 2) << outside.output;
+  EXPECT_THAT(outside.output, HasSubstr("outside the logs' range [4 m/min, 10 m/min]"));
+  const Outcome inside = Run(fit + " --quiet --validate '" + logs[1] + "'");
+  ASSERT_EQ(inside.status, 0) << inside.output;
+  const nlohmann::json json = nlohmann::json::parse(ReadFile(Path("m.json")));
+  ASSERT_EQ(json["validation"].size(), 1u);
+  EXPECT_EQ(json["operating_points"]["range"], nlohmann::json::array({4.0, 10.0}));
+}
+
 }  // namespace
 }  // namespace gmaw

@@ -188,6 +188,8 @@ IdentificationResult RunIdentification(const IdentificationRequest& request) {
       ResolveLogSetPoints(logs, flags, request.validate_paths);
 
   IdentificationResult result;
+  std::vector<WeldLog> validation_logs;     // with a family: read before the fits
+  std::vector<double> validation_set_points;
   std::vector<SetPoint> known_set_points;
   for (const std::optional<SetPoint>& set_point : set_points) {
     if (set_point) known_set_points.push_back(*set_point);
@@ -202,6 +204,27 @@ IdentificationResult RunIdentification(const IdentificationRequest& request) {
       throw UnusableResult(result.identification.UnusableReason());
     }
   } else {
+    // A validation log of a family is scored at its own set-point, which
+    // must lie in the logged range: checked before any fit.
+    const auto [lowest, highest] = std::minmax_element(
+        known_set_points.begin(), known_set_points.end(),
+        [](const SetPoint& a, const SetPoint& b) { return a.value < b.value; });
+    const SetPointVariable variable = lowest->variable;
+    const std::string range = "[" + FormatSetPoint(*lowest) + ", " + FormatSetPoint(*highest) + "]";
+    for (const std::string& path : request.validate_paths) {
+      validation_logs.push_back(ReadWeldLog(path, read));
+      const std::optional<SetPoint> at = ResolveOneSetPoint(validation_logs.back(), flags);
+      if (!at) {
+        throw InputError(path + ": a validation log of logs at several set-points needs its "
+                         "own (a `# set_point:` line or --set-point \"" + path + "=...\")");
+      }
+      if (at->variable != variable || at->value < lowest->value || at->value > highest->value) {
+        throw InputError(path + ": set-point " + FormatSetPoint(*at) +
+                         " is outside the logs' range " + range +
+                         " (the family is not extrapolated)");
+      }
+      validation_set_points.push_back(at->value);
+    }
     result.operating_points =
         IdentifyOperatingPoints(logs, known_set_points, request.known, request.options);
     if (!result.operating_points->IsUsable()) {
@@ -217,27 +240,19 @@ IdentificationResult RunIdentification(const IdentificationRequest& request) {
     }
     verdict.accepted = true;
   }
-  for (const std::string& path : request.validate_paths) {
-    const WeldLog log = ReadWeldLog(path, read);
-    if (!result.operating_points) {
+  if (!result.operating_points) {
+    for (const std::string& path : request.validate_paths) {
+      const WeldLog log = ReadWeldLog(path, read);
       result.validations.push_back(
           ValidateModel(result.identification.model, log, request.options));
-      continue;
     }
+  } else {
     const ModelFamily& family = result.operating_points->family;
-    const std::optional<SetPoint> at = ResolveOneSetPoint(log, flags);
-    if (!at) {
-      throw InputError(path + ": a validation log of a family needs its set-point (a "
-                       "`# set_point:` line or --set-point \"" + path + "=...\")");
+    for (std::size_t k = 0; k < validation_logs.size(); ++k) {
+      result.validation_set_points.push_back(validation_set_points[k]);
+      result.validations.push_back(ValidateModel(family.At(validation_set_points[k]),
+                                                 validation_logs[k], request.options));
     }
-    if (at->variable != family.variable || !family.Covers(at->value)) {
-      throw InputError(path + ": set-point " + FormatSetPoint(*at) +
-                       " is outside the family's range [" +
-                       FormatSetPoint({family.variable, family.min_set_point()}) + ", " +
-                       FormatSetPoint({family.variable, family.max_set_point()}) + "]");
-    }
-    result.validation_set_points.push_back(at->value);
-    result.validations.push_back(ValidateModel(family.At(at->value), log, request.options));
   }
 
   // Everything is made before anything is written.
