@@ -67,6 +67,17 @@ ModelFamily OpLineAndParabolaFamily() {
   return OpFit(points);
 }
 
+std::string OpJsonText(const ModelFamily& family) { return DumpJson(ModelFamilyToJson(family)); }
+
+ModelFamily OpFromText(const std::string& text) {
+  const JsonDocument document = JsonDocument::Parse(text, "model.json");
+  return ModelFamilyFromJson(document.root().At("operating_points"), SourceParameters{});
+}
+
+std::string OpWrapped(const nlohmann::json& operating_points) {
+  return nlohmann::json{{"operating_points", operating_points}}.dump();
+}
+
 TEST(ModelFamily, NamesItsParametersInTheModelFilesOrder) {
   const char* names[] = {"R1_ohm", "R2_ohm", "C_F", "R_arc_ohm", "E_ac_V"};
   CircuitModel model;
@@ -147,13 +158,7 @@ TEST(ModelFamily, TakesALowerDegreeWhereTheChosenOneLeavesTheModelsRanges) {
   EXPECT_EQ(family.parameters[1].degree, 0);
   for (const double s : {4.0, 5.0, 8.0, 10.0}) EXPECT_GT(family.At(s).short_circuit.R2_ohm, 0);
   // And it reads back.
-  const JsonDocument document = JsonDocument::Parse(
-      nlohmann::json{{"operating_points", nlohmann::json::parse(DumpJson(ModelFamilyToJson(family)))}}
-          .dump(),
-      "model.json");
-  EXPECT_EQ(ModelFamilyFromJson(document.root().At("operating_points"), SourceParameters{})
-                .parameters[1]
-                .degree,
+  EXPECT_EQ(OpFromText(OpWrapped(nlohmann::json::parse(OpJsonText(family)))).parameters[1].degree,
             0);
 }
 
@@ -230,17 +235,6 @@ TEST(ModelFamily, RefusesPointsItCannotFit) {
   std::vector<OperatingPoint> zero_error = {point(4), point(7)};
   zero_error[1].estimates[kOpC].std_error = 0;
   EXPECT_THROW(OpFit(zero_error), std::invalid_argument);
-}
-
-std::string OpJsonText(const ModelFamily& family) { return DumpJson(ModelFamilyToJson(family)); }
-
-ModelFamily OpFromText(const std::string& text) {
-  const JsonDocument document = JsonDocument::Parse(text, "model.json");
-  return ModelFamilyFromJson(document.root().At("operating_points"), SourceParameters{});
-}
-
-std::string OpWrapped(const nlohmann::json& operating_points) {
-  return nlohmann::json{{"operating_points", operating_points}}.dump();
 }
 
 TEST(ModelFamilyJson, ReadsBackWhatItWritesByteForByte) {

@@ -11,7 +11,8 @@ std::optional<SetPoint> LogSetPoint(const WeldLog& log) {
   std::string found_text;
   for (const auto& [key, value] : log.metadata) {
     if (key != "set_point") continue;
-    const SetPoint set_point = ParseSetPoint(value, log.path + ": metadata `# set_point: " + value + "`");
+    const SetPoint set_point =
+        ParseSetPoint(value, log.path + ": metadata `# set_point: " + value + "`");
     if (found && (found->variable != set_point.variable || found->value != set_point.value)) {
       throw InputError(log.path + ": two set-points in the metadata, `# set_point: " +
                        found_text + "` and `# set_point: " + value + "`");

@@ -123,7 +123,8 @@ ParameterFamily FitPolynomial(const std::vector<double>& x, const std::vector<do
     const double r = (y[k] - Dot(Regressor(x[k], degree), family.coefficients)) / sigma[k];
     family.chi2 += r * r;
   }
-  const double scale = family.dof > 0 && family.chi2 / family.dof > 1 ? family.chi2 / family.dof : 1;
+  const double ratio = family.dof > 0 ? family.chi2 / family.dof : 0;
+  const double scale = ratio > 1 ? ratio : 1;
   family.covariance.assign(n, std::vector<double>(n));
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j) {
