@@ -82,7 +82,8 @@ if(GMAW_BUILD_TOOLS)
   gmaw_test_suite(tools LINK gmaw::pipeline CLI11::CLI11)
   target_include_directories(gmaw_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
   # The checks of the main job's outputs run after it (fixture below).
-  gmaw_test_suite(pipeline LINK gmaw::pipeline CLI11::CLI11 EXCLUDE PipelineOnTheSampleLog)
+  gmaw_test_suite(pipeline LINK gmaw::pipeline CLI11::CLI11
+    EXCLUDE PipelineOnTheSampleLog PipelineOnTheSampleProcedure)
   target_include_directories(gmaw_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 endif()
 
@@ -117,4 +118,16 @@ if(TARGET gmaw-pipeline AND TARGET gmaw_firmware)
     GMAW_PIPELINE_SAMPLE_DIR="${GMAW_PIPELINE_SAMPLE_DIR}")
   gmaw_add_test_suites(gmaw_pipeline_tests SUFFIX .sample ONLY PipelineOnTheSampleLog
     FIXTURES_REQUIRED pipeline_sample LABELS pipeline firmware TIMEOUT 900)
+  # The same on the sample procedure (three logs at three set-points): the
+  # model family, the gain schedule and the scheduled firmware.
+  set(GMAW_PIPELINE_PROCEDURE_DIR ${CMAKE_CURRENT_BINARY_DIR}/pipeline-procedure)
+  add_test(NAME pipeline_procedure_run
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_pipeline_procedure.sh
+                   $<TARGET_FILE:gmaw-pipeline> ${PROJECT_SOURCE_DIR} ${GMAW_PIPELINE_PROCEDURE_DIR})
+  set_tests_properties(pipeline_procedure_run PROPERTIES
+    FIXTURES_SETUP pipeline_procedure LABELS firmware TIMEOUT 600 RUN_SERIAL ON)
+  set_property(TARGET gmaw_pipeline_tests APPEND PROPERTY COMPILE_DEFINITIONS
+    GMAW_PIPELINE_PROCEDURE_DIR="${GMAW_PIPELINE_PROCEDURE_DIR}")
+  gmaw_add_test_suites(gmaw_pipeline_tests SUFFIX .procedure ONLY PipelineOnTheSampleProcedure
+    FIXTURES_REQUIRED pipeline_procedure LABELS pipeline firmware TIMEOUT 900)
 endif()
