@@ -14,6 +14,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "gmaw/core/chi_square.h"
 #include "gmaw/core/errors.h"
 #include "gmaw/core/file_io.h"
 #include "gmaw/core/json_file.h"
@@ -229,6 +230,42 @@ TEST_F(OperatingPointsIdent, ASingleSetPointModelJsonNamesItAndHasNoFamily) {
   nlohmann::ordered_json stripped = with;
   stripped.erase("set_point");
   EXPECT_EQ(DumpJson(stripped), DumpJson(without));
+}
+
+// The test's arithmetic on given sums of squares: the arc (p = 2) at three
+// points, N = 1000 samples.
+PhaseIdentification OpPhaseFit(double mse_A2, std::size_t samples) {
+  PhaseIdentification phase;
+  phase.phase = Phase::kArc;
+  phase.fit.mse_current_A2 = mse_A2;
+  phase.fit.samples = samples;
+  phase.summary.termination = IdentificationTermination::kConverged;
+  return phase;
+}
+
+TEST(OperatingPointSharedTest, IsTheLikelihoodRatioOfTheJointFitAgainstThePointsWithAicBothWays) {
+  // Rounding of the few terms below: far under the values' own digits.
+  constexpr double kArithmetic = 1e-9;
+  const PhaseIdentification a = OpPhaseFit(4.0, 300), b = OpPhaseFit(4.0, 300),
+                            c = OpPhaseFit(4.0, 400);
+  // SSE_separate = 4000 A^2; the joint fit 0.3 % worse: LR = 1000 ln(1.003) = 2.996.
+  const SharedParametersTest near = TestSharedParameters(OpPhaseFit(4.012, 1000), {&a, &b, &c});
+  EXPECT_EQ(near.samples, 1000u);
+  EXPECT_EQ(near.dof, 4);
+  EXPECT_NEAR(near.sse_separate_A2, 4000.0, kArithmetic);
+  EXPECT_NEAR(near.lr_statistic, 1000.0 * std::log(1.003), kArithmetic);
+  EXPECT_NEAR(near.p_value, ChiSquareSurvival(near.lr_statistic, 4), kArithmetic);
+  EXPECT_NEAR(near.aic_shared - near.aic_separate, near.lr_statistic - 2.0 * 4, kArithmetic);
+  EXPECT_TRUE(near.shared);
+  // 3 % worse: LR = 29.6, p ~ 6e-6: not shared.
+  const SharedParametersTest far = TestSharedParameters(OpPhaseFit(4.12, 1000), {&a, &b, &c});
+  EXPECT_LT(far.p_value, kSharedPValue);
+  EXPECT_FALSE(far.shared);
+  // A joint fit that did not converge says nothing is shared.
+  PhaseIdentification stuck = OpPhaseFit(4.012, 1000);
+  stuck.summary.termination = IdentificationTermination::kNoConvergence;
+  EXPECT_FALSE(TestSharedParameters(stuck, {&a, &b, &c}).shared);
+  EXPECT_THROW(TestSharedParameters(stuck, {&a}), std::invalid_argument);
 }
 
 // The set-points of the logs: refusals and precedence.

@@ -176,22 +176,6 @@ std::string OperatingPointsIdentification::UnusableReason() const {
   return "";
 }
 
-bool OperatingPointsIdentification::VerdictUsable() const {
-  return std::all_of(points.begin(), points.end(), [](const OperatingPointIdentification& p) {
-    return p.identification.verdict.usable;
-  });
-}
-
-std::string OperatingPointsIdentification::VerdictText() const {
-  std::string text;
-  for (const OperatingPointIdentification& p : points) {
-    if (p.identification.verdict.usable) continue;
-    if (!text.empty()) text += "; ";
-    text += AtSetPoint(variable, p.set_point) + ": " + p.identification.verdict.Text();
-  }
-  return text;
-}
-
 SharedParametersTest TestSharedParameters(const PhaseIdentification& joint,
                                           const std::vector<const PhaseIdentification*>& separate) {
   if (separate.size() < 2) {

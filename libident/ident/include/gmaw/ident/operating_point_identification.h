@@ -89,11 +89,6 @@ struct OperatingPointsIdentification {
   bool IsUsable() const;
   // "at 6.5 m/min: short circuit: ..." for the first that did not.
   std::string UnusableReason() const;
-  // Every point's verdict usable.
-  bool VerdictUsable() const;
-  // The verdicts of the points that are not usable, each prefixed with
-  // its set-point ("at 6.5 m/min: ...; at 9 m/min: ...").
-  std::string VerdictText() const;
 };
 
 // The shared-parameters test of one phase (above): `joint` fitted over
