@@ -209,7 +209,12 @@ DesignCommandResult RunDesignCommand(const DesignCommandOptions& options,
   // run the folder's manifest lists (output_manifest.h).
   CheckAgainstOutputManifest(options.model_path);
   if (options.evaluating()) CheckAgainstOutputManifest(options.evaluate_path);
-  const CircuitModel model = ReadCircuitModel(options.model_path);
+  // A model over the set-point (model.json's "operating_points") is
+  // designed as a gain schedule; its top-level model is the family at its
+  // centre (operating_points.h), what an unscheduled design is made on.
+  const std::optional<ModelFamily> family = ReadModelFamily(options.model_path);
+  const CircuitModel model =
+      family ? family->At(family->centre()) : ReadCircuitModel(options.model_path);
   const ControlSpec spec = ReadControlSpec(options.spec_path);
   if (!options.machine_path.empty()) {
     sources.machine = ReadMachineDescription(options.machine_path);
@@ -229,10 +234,8 @@ DesignCommandResult RunDesignCommand(const DesignCommandOptions& options,
     sources.gains_path = options.evaluate_path;
     sources.gains_sha256 = Sha256OfFile(options.evaluate_path);
   }
-  // A model over the set-point is designed as a gain schedule.
-  const std::optional<ModelFamily> family = ReadModelFamily(options.model_path);
   if (!options.grid.empty() && !family) {
-    throw InputError("gmaw-design: --grid: " + options.model_path +
+    throw InputError("--grid: " + options.model_path +
                      " has no \"operating_points\" (a model at one set-point): no schedule "
                      "to design");
   }
@@ -243,7 +246,9 @@ DesignCommandResult RunDesignCommand(const DesignCommandOptions& options,
     if (sources.machine) {
       schedule_options.input = SetPointInputOptions::FromMachine(sources.machine->set_point_input);
     }
-    const std::vector<double> grid = ScheduleGrid(*family, options.grid, "gmaw-design: --grid");
+    const std::vector<double> grid = ScheduleGrid(
+        *family, options.grid,
+        options.grid.empty() ? options.model_path + ": $.operating_points.points" : "--grid");
     result.schedule = DesignSchedule(*family, spec, grid, schedule_options);
     const ScheduleDesign& schedule = *result.schedule;
     result.design = ScheduleTopLevelDesign(schedule);

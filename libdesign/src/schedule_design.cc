@@ -238,6 +238,10 @@ ModelUncertainty FamilyUncertainty(const ModelFamily& family, double set_point) 
   ModelUncertainty uncertainty;
   for (int index = 0; index < kFamilyParameterCount; ++index) {
     const PointEstimate e = family.Estimate(index, set_point);
+    // A family written by hand (standard errors of 0, intervals of no
+    // width) states its parameters exactly: no scenario for them, as for
+    // a hand-written model.
+    if (e.std_error == 0 && e.ci95_low == e.ci95_high) continue;
     ParameterUncertainty p;
     p.name = FamilyParameterName(index);
     p.estimate = e.value;

@@ -44,6 +44,14 @@ TEST(GmawDesignCli, ReadsAnEvaluationWithItsJsonVerdict) {
   EXPECT_TRUE(o.allow_miss);
 }
 
+TEST(GmawDesignCli, ReadsAScheduleGrid) {
+  const DesignToolOptions o = ParseDesign(
+      {"--model", kDesignModel, "--spec", kSpec, "-o", "d.json", "--grid", "4,5.5,7,10"});
+  EXPECT_EQ(o.command.grid, (std::vector<double>{4, 5.5, 7, 10}));
+  EXPECT_TRUE(ParseDesign({"--model", kDesignModel, "--spec", kSpec, "-o", "d.json"})
+                  .command.grid.empty());
+}
+
 TEST(GmawDesignCli, SkipsTheMonteCarloWhenAsked) {
   EXPECT_FALSE(ParseDesign({"--model", kDesignModel, "--spec", kSpec, "-o", "d.json", "--no-robustness"})
                    .command.design.assess_robustness);

@@ -98,7 +98,9 @@ std::vector<double> ScheduleGrid(const ModelFamily& family, const std::vector<do
 
 // The family's 95 % intervals at `set_point`, as the scenarios take them
 // (design_scenarios.h: undetermined when wider than
-// kUndeterminedIntervalRatio each way or of no standard error).
+// kUndeterminedIntervalRatio each way or of no standard error); a
+// parameter of standard error 0 and an interval of no width (a family
+// written by hand) has none, as a hand-written model's.
 ModelUncertainty FamilyUncertainty(const ModelFamily& family, double set_point);
 
 // One point of the firmware's table from its controller.
