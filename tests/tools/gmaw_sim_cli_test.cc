@@ -166,5 +166,23 @@ TEST_F(GmawSimRun, TheToolsExitStatusesAreThoseOfInterfacesMd) {
   EXPECT_FALSE(std::filesystem::exists(Path("other.csv")));
 }
 
+TEST_F(GmawSimRun, ASetPointOfTheFamilySimulatesItsModelThereAndWritesTheLine) {
+  const std::string family = std::string(GMAW_SOURCE_DIR) + "/data/procedure-family.json";
+  SimToolOptions options = ParseSim({"--model", family, "--set-point", "5.5 m/min", "--e-w-V",
+                                     "20", "--duration-s", "0.05", "-o", Path("log.csv")});
+  RunSim(options);
+  const WeldLog log = ReadWeldLog(Path("log.csv"));
+  EXPECT_EQ(log.Metadata("set_point"), "5.5 m/min");
+  // Outside the family's 4 to 10 m/min, in the other variable, or malformed:
+  // bad input, and no log written.
+  for (const char* bad : {"12 m/min", "21 V", "5,5 m/min", "5.5"}) {
+    EXPECT_EQ(RunSimTool("--model '" + family + "' --set-point '" + bad +
+                         "' --e-w-V 20 --duration-s 0.05 -o '" + Path("bad.csv") + "'"),
+              kExitBadInput)
+        << bad;
+    EXPECT_FALSE(std::filesystem::exists(Path("bad.csv"))) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace gmaw
