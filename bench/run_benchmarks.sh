@@ -78,6 +78,7 @@ PY
 [[ -x $root/bench/memory.sh ]] && section "Memory on large logs (100 kHz, open loop)" "$root/bench/memory.sh" "$build" ${GMAW_BENCH_MEMORY_DURATIONS:-400}
 [[ -x $root/bench/physical_chain.sh ]] && markdown_section "The whole chain on the physical process (3 parameter sets, one also with its lag in the spec, x 5 seeds; nominal and robust)" "$root/bench/physical_chain.sh" "$build" 5
 [[ -x $root/bench/physical_diagnosis.sh ]] && markdown_section "The identification's diagnosis and speed on physical logs" "$root/bench/physical_diagnosis.sh" "$build" 5
+[[ -x $root/bench/set_points.sh ]] && section "The model family across a welding procedure (3 set-points, a held-out fourth, 10 seed sets)" "$root/bench/set_points.sh" "$build" 10
 google_benchmark "Weld-log reader (Google Benchmark)" weld_log_bench
 google_benchmark "Process simulator and CSV writer" simulator_bench
 google_benchmark "Identification" identification_bench
