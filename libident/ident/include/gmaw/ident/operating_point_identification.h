@@ -16,7 +16,8 @@
 //      AIC_shared = N ln(SSE_shared / N) + 2 p,
 //      AIC_separate = N ln(SSE_separate / N) + 2 p K
 //    (each segment's initial current is a nuisance parameter of both and
-//    cancels); shared when p >= kSharedPValue and AIC_shared <= AIC_separate;
+//    cancels); shared when the p-value >= kSharedPValue and AIC_shared <=
+//    AIC_separate;
 // 3. FitModelFamily on each point's estimates (value, std_error, ci95 as the
 //    point's PhaseIdentification reports them). A std_error the data leave
 //    undetermined (NaN or zero) is taken as the value itself (a 100 %
