@@ -18,6 +18,7 @@
 #include "gmaw/core/errors.h"
 #include "gmaw/design/controller_config.h"
 #include "gmaw/design/design_file.h"
+#include "gmaw/design/design_report.h"
 #include "testing/paper_inputs.h"
 
 namespace gmaw {
@@ -290,6 +291,41 @@ TEST(ScheduleBetween, ACoarseGridOverAStrongDependenceIsAMiss) {
   EXPECT_THAT(schedule.message, HasSubstr("between 4 and 10 at 7: "));
   EXPECT_THAT(schedule.message, HasSubstr("(misses)"));
   EXPECT_FALSE(ScheduleTopLevelDesign(schedule).meets_spec);
+}
+
+TEST_F(ScheduleOnThePaperFamily, FiguresDrawTheGainsAgainstTheSetPointAndTheRampsDidt) {
+  const Figure gains = ScheduleGainsFigure(schedule(), Phase::kArc);
+  ASSERT_EQ(gains.panels.size(), 3u);  // Kp, Ti, Td
+  // The grid points and the checks between (all passing here).
+  ASSERT_EQ(gains.panels[0].series.size(), 2u);
+  EXPECT_EQ(gains.panels[0].series[0].x, kScheduleTestGrid);
+  EXPECT_EQ(gains.panels[0].series[1].x.size(), schedule().between.size());
+  EXPECT_DOUBLE_EQ(gains.panels[0].series[1].y[0], schedule().between[0].arc.gains.Kp);
+  const Figure ramp = ScheduleRampFigure(schedule());
+  ASSERT_EQ(ramp.panels.size(), 1u);
+  // Both phases' windows and the two tolerance lines.
+  ASSERT_EQ(ramp.panels[0].series.size(), 4u);
+  EXPECT_EQ(ramp.panels[0].series[0].x.size(), schedule().ramp->windows.size());
+}
+
+TEST(ScheduleInput, ReadsTheSetPointAsTheFirmwaresInputDoes) {
+  const SetPointInputOptions input;  // machine.h's defaults
+  // 15 m/min over 4095 counts: 7 m/min is 1911 counts, read back in float.
+  EXPECT_EQ(input.Counts(7.0), 1911u);
+  EXPECT_FLOAT_EQ(input.SetPointOf(1911), 1911.0f * 0.0036630037f);
+  EXPECT_EQ(input.Counts(-1.0), 0u);
+  EXPECT_EQ(input.Counts(100.0), 4095u);
+  // 100 control periods per reading at 100 kHz; a = 1 ms / 21 ms.
+  EXPECT_EQ(input.control_periods_per_reading(100e3), 100u);
+  EXPECT_FLOAT_EQ(input.FilterConfig(100e3).a, static_cast<float>(1e-3 / 21e-3));
+  EXPECT_FLOAT_EQ(input.FilterConfig(100e3).deadband, 0.02f);
+  SetPointInput machine;
+  machine.sample_rate_Hz = 500;
+  machine.time_constant_s = 0.05;
+  const SetPointInputOptions from_machine = SetPointInputOptions::FromMachine(machine);
+  EXPECT_EQ(from_machine.control_periods_per_reading(100e3), 200u);
+  EXPECT_FLOAT_EQ(from_machine.FilterConfig(100e3).a,
+                  static_cast<float>(machine.filter_a(100e3)));
 }
 
 TEST(ScheduleGrid, RefusesGridsTheFamilyDoesNotCover) {

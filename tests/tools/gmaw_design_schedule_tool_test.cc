@@ -9,6 +9,7 @@
 
 #include "gmaw/core/file_io.h"
 #include "gmaw/core/json_file.h"
+#include "gmaw/core/output_files.h"
 #include "testing/data_dir.h"
 #include "testing/scratch_dir.h"
 
@@ -46,6 +47,32 @@ TEST_F(GmawDesignScheduleTool, DesignsTheScheduleOnTheGridAsked) {
   EXPECT_TRUE(j.at("meets_spec").get<bool>());
   // 4 and 10 are as near the centre, 7: the top level is the first.
   EXPECT_EQ(j.at("controller"), s.at("points").at(0).at("controller"));
+}
+
+// The sample family with R_arc 0.5 ohm at 7 m/min and the paper's 0.088
+// at both ends (a parabola): the grid 4, 10 interpolates the ends' gains
+// over a middle they do not fit.
+TEST_F(GmawDesignScheduleTool, ExitsThreeOnACheckBetweenThatMissesAndWritesItOnlyIfAllowed) {
+  nlohmann::json family = nlohmann::json::parse(ReadFile(kData + "procedure-family.json"));
+  auto& r_arc = family["operating_points"]["family"]["R_arc_ohm"];
+  r_arc["coefficients"] = {0.5, 0.0, -0.412};
+  family["operating_points"]["points"][1]["arc"]["parameters"]["R_arc_ohm"] = 0.5;
+  family["operating_points"]["points"][1]["arc"]["ci95"]["R_arc_ohm"] = {0.5, 0.5};
+  family["arc"]["parameters"]["R_arc_ohm"] = 0.5;
+  const std::string path = Path("peaked-family.json");
+  WriteFileAtomically(path, family.dump(2));
+  const std::string run = "--model '" + path + "' --spec '" + kData +
+                          "spec-paper.json' --no-robustness --grid 4,10 -o '" + Path("d.json") +
+                          "'";
+  EXPECT_EQ(Run(run), 3);
+  EXPECT_NE(ReadFile(Path("stdout")).find("between 4 and 10 at 7: "), std::string::npos)
+      << ReadFile(Path("stdout"));
+  EXPECT_FALSE(std::filesystem::exists(Path("d.json")));
+  EXPECT_EQ(Run(run + " --allow-miss"), 0) << Stderr();
+  const JsonDocument doc = JsonDocument::Load(Path("d.json"));
+  EXPECT_FALSE(doc.json().at("meets_spec").get<bool>());
+  EXPECT_FALSE(doc.json().at("schedule").at("meets_spec").get<bool>());
+  EXPECT_FALSE(doc.json().at("schedule").at("between").at(1).at("meets_spec").get<bool>());
 }
 
 TEST_F(GmawDesignScheduleTool, RefusesAGridOutsideTheFamilyOrNotAscendingWithExitTwo) {
