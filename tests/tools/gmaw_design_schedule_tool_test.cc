@@ -34,6 +34,9 @@ const std::string kScheduleFamily = "--model '" + kData + "procedure-family.json
                                     kData + "spec-paper.json' --no-robustness";
 
 TEST_F(GmawDesignScheduleTool, DesignsTheScheduleOnTheGridAsked) {
+#if defined(GMAW_SANITIZER_BUILD)
+  GTEST_SKIP() << "the schedule's design and verdict run under the sanitizers in ScheduleOnThePaperFamily";
+#endif
   ASSERT_EQ(Run(kScheduleFamily + " --grid 4,10 -o '" + Path("d.json") + "'"), 0) << Stderr();
   const JsonDocument doc = JsonDocument::Load(Path("d.json"));
   const nlohmann::json& j = doc.json();
@@ -53,6 +56,9 @@ TEST_F(GmawDesignScheduleTool, DesignsTheScheduleOnTheGridAsked) {
 // at both ends (a parabola): the grid 4, 10 interpolates the ends' gains
 // over a middle they do not fit.
 TEST_F(GmawDesignScheduleTool, ExitsThreeOnACheckBetweenThatMissesAndWritesItOnlyIfAllowed) {
+#if defined(GMAW_SANITIZER_BUILD)
+  GTEST_SKIP() << "the schedule's design and verdict run under the sanitizers in ScheduleOnThePaperFamily";
+#endif
   nlohmann::json family = nlohmann::json::parse(ReadFile(kData + "procedure-family.json"));
   auto& r_arc = family["operating_points"]["family"]["R_arc_ohm"];
   r_arc["coefficients"] = {0.5, 0.0, -0.412};
