@@ -7,14 +7,16 @@ import statistics
 import sys
 
 model_path, work, seeds = sys.argv[1], sys.argv[2], int(sys.argv[3])
+first = int(sys.argv[4]) if len(sys.argv) > 4 else 1
 model = json.load(open(model_path))
 L = model["known"]["L_H"]
 R = model["known"]["RL_ohm"] + model["arc"]["parameters"]["R_arc_ohm"]
 T = 1e-5
 p = math.exp(-R * T / L)
 b = (1 - p) / R
-iv, ls, bi = [], [], []
-for s in range(1, seeds + 1):
+iv, ls, bi, basic, basic_bi = [], [], [], [], []
+refined = 0
+for s in range(first, first + seeds):
     d = json.load(open(f"{work}/v{s}.json"))["vrft"]["arc"]
     ref = d["reference_model"]
     if ref["kind"] == "slow pole":
@@ -24,11 +26,19 @@ for s in range(1, seeds + 1):
     iv.append(d["theta_instrumental_variables"][0] / kp)
     bi.append(d["theta_instrumental_variables"][1] / ki)
     ls.append(d["theta_least_squares"][0] / kp)
+    if "theta_basic_instrumental_variables" in d:
+        basic.append(d["theta_basic_instrumental_variables"][0] / kp)
+        basic_bi.append(d["theta_basic_instrumental_variables"][1] / ki)
+        refined += d["instrumental_refinement"] == "refined"
 def line(name, values):
     worst = max(abs(v - 1) for v in values)
     print(f"{name}: mean {statistics.mean(values):.4f}, sd {statistics.pstdev(values):.4f}, "
           f"worst |ratio - 1| {worst * 100:.2f} %, within 2 %: "
           f"{sum(abs(v - 1) <= 0.02 for v in values)} of {len(values)}")
-line("arc Kp / Kp*  (instrumental variables)", iv)
-line("arc b_i / b_i* (instrumental variables)", bi)
+line("arc Kp / Kp*  (instrumental variables, as designed)", iv)
+line("arc b_i / b_i* (instrumental variables, as designed)", bi)
+if basic:
+    line("arc Kp / Kp*  (basic instrumental variables)", basic)
+    line("arc b_i / b_i* (basic instrumental variables)", basic_bi)
+    print(f"refined estimate taken in {refined} of {len(iv)}")
 line("arc Kp / Kp*  (least squares)", ls)

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# vrft.sh [BUILD_DIR] [SEEDS]
+# vrft.sh [BUILD_DIR] [SEEDS] [FIRST_SEED]
 #
 # gmaw-design --from-logs (VRFT, docs/vrft.md) through the tools as a user
 # runs them, on the issue's experiment: gmaw-sim on data/model-paper.json,
 # 2 s at 100 kHz, E_W = 21.1 V +/- 3 V PRBS with a 3-sample clock
 # (--band-high-Hz 14000), 3 A of current noise.
 #
-# 1. Consistency, for seeds 1..SEEDS (default 20): two independent logs
-#    (seeds 2s-1 and 2s: other PRBS, other phases) designed together, the
+# 1. Consistency, for seeds s = FIRST_SEED..FIRST_SEED+SEEDS-1 (default 1..20):
+#    two independent logs (seeds 2s-1 and 2s: other PRBS, other phases) designed together, the
 #    arc's instrumental-variables and least-squares theta (design.json's
 #    vrft.arc.theta_*) against the ideal PI of the reference model the
 #    design took, from the true circuit (bench/vrft.py): Kp* = n0 z_c / b,
@@ -31,6 +31,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build/release}
 seeds=${2:-20}
+first=${3:-1}
 sim=$build/apps/gmaw-sim
 design=$build/apps/gmaw-design
 source "$root/bench/require_built.sh"
@@ -47,14 +48,14 @@ log() {  # log SEED DURATION_S
   echo "$work/prbs$1.csv"
 }
 
-echo "== 1. consistency over $seeds seeds, two independent 2 s logs each"
-for ((s = 1; s <= seeds; ++s)); do
+echo "== 1. consistency over $seeds seeds from $first, two independent 2 s logs each"
+for ((s = first; s < first + seeds; ++s)); do
   a=$(log $((2 * s - 1)) 2)
   b=$(log $((2 * s)) 2)
   "$design" --from-logs "$a" "$b" --spec "$spec" -o "$work/v$s.json" --allow-miss >/dev/null
   rm -f "$a" "$b"
 done
-/usr/bin/python3 "$root/bench/vrft.py" "$model" "$work" "$seeds"
+/usr/bin/python3 "$root/bench/vrft.py" "$model" "$work" "$seeds" "$first"
 
 echo "== 2. speed: both phases from one 2 s, 100 kHz log, no model (5 runs)"
 one=$(log 101 2)

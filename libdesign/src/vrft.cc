@@ -149,6 +149,20 @@ bool HasNegativePole(const std::vector<double>& a) {
 constexpr double kAuxiliaryDelayGain = 0.95;
 // Between passes, the model's poles are kept within this radius.
 constexpr double kAuxiliaryStabilisedRadius = 0.9999;
+// The predicted step of a slow-pole reference's loop must settle within
+// this fraction of the spec's time, the rest being the room the response
+// after a phase change takes: on the paper's arc the switched loop
+// settled after a switch in 1.65 to 1.7 times its step's settling time
+// (260 us and 430 us; 330 us and 560 us).
+constexpr double kAfterSwitchRoom = 0.6;
+// The refined instrumental-variables estimate is taken when no gain
+// differs from the basic estimate by more than this many of the basic
+// estimate's standard errors. For a controller in the class the
+// difference has a standard deviation below one standard error (the
+// refined estimate varies less), so 3.5 refuses a consistent refinement
+// less than once in 2000 designs; a larger difference says the two
+// estimates have different limits.
+constexpr double kRefinedAgreement = 3.5;
 
 // The AR whitening polynomial A_u of E_W, each segment taken relative to
 // its mean.
@@ -491,6 +505,187 @@ Eigen::MatrixXd Covariance(const Regression& reg, const Eigen::MatrixXd& instrum
   return M * S * M.transpose();
 }
 
+// The rows sum_m g[m] s[k - m] for k = first .. s.size() - 1 (an FIR
+// filter over the segment's own samples: no transient).
+Signal FirRows(const QPolynomial& g, const Signal& s, std::size_t first) {
+  Signal out(s.size() - first, 0.0);
+  for (std::size_t k = first; k < s.size(); ++k) {
+    double v = 0;
+    for (std::size_t m = 0; m < g.size(); ++m) v += g[m] * s[k - m];
+    out[k - first] = v;
+  }
+  return out;
+}
+
+// The optimal instrumental-variables estimate of theta (Soderstrom and
+// Stoica, Instrumental Variable Methods for System Identification, 1983,
+// ch. 6; docs/vrft.md). The VRFT equation, multiplied through by
+// (1 - T_d) D / (1 - q) and by the derivative's (1 - a_d q), is a
+// finite-impulse-response equation in the samples themselves:
+//
+//   theta^T gamma(q) S'(q) i = D_a(q) N'(q) E_W + const + c(q) S'(q) v
+//   gamma = ((1 - q) D_a, D_a, (1 - q)^2),  c = theta^T gamma,
+//   S' = sensitivity / (1 - q),  N' = q^-d numerator,  D_a = 1 - a_d q
+//
+// (for a controller in the class it holds exactly at every sample whose
+// lags lie in the segment: no filter transient, no row dropped). Its
+// equation error c S' v is the current's noise v coloured by the
+// controller and the reference; the estimate of least variance for a
+// white v prefilters every column by F = 1 / (c S') at the current
+// estimate of c (the error is then white) and takes the instruments
+// gamma S' x, prefiltered alike, with x the auxiliary model's forced
+// response. Each segment's constant (E_ac, the operating point) is
+// partialled out as F's step response. The iteration starts from the
+// basic estimate.
+struct RefinedInstrumental {
+  Eigen::VectorXd theta;
+  Regression reg;
+  Eigen::MatrixXd covariance;
+};
+
+// The AR polynomial A_h (A_h[0] = 1) of `order` fitted to the rows of
+// every segment taken relative to its mean (empty: too few rows).
+QPolynomial ResidualAr(const std::vector<Signal>& residuals, int order) {
+  if (order <= 0) return {1.0};
+  const Eigen::Index n = order;
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd row(n);
+  for (const Signal& e : residuals) {
+    if (e.size() <= static_cast<std::size_t>(4 * order)) continue;
+    const double mean = std::accumulate(e.begin(), e.end(), 0.0) / static_cast<double>(e.size());
+    for (std::size_t k = static_cast<std::size_t>(order); k < e.size(); ++k) {
+      for (Eigen::Index i = 0; i < n; ++i)
+        row(i) = -(e[k - 1 - static_cast<std::size_t>(i)] - mean);
+      normal.noalias() += row * row.transpose();
+      rhs += row * (e[k] - mean);
+    }
+  }
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
+  if (ldlt.info() != Eigen::Success || !(normal.trace() > 0)) return {1.0};
+  const Eigen::VectorXd a = ldlt.solve(rhs);
+  QPolynomial A(static_cast<std::size_t>(order) + 1, 0.0);
+  A[0] = 1.0;
+  for (Eigen::Index i = 0; i < n; ++i) A[static_cast<std::size_t>(i) + 1] = a(i);
+  // Minimum phase (its inverse, the noise model, stable).
+  return Stabilised(A, kAuxiliaryStabilisedRadius);
+}
+
+std::optional<RefinedInstrumental> RefineInstrumental(const PhaseData& data,
+                                                      const std::vector<Signal>& x,
+                                                      const VrftReference& reference, int d,
+                                                      double a_d, Eigen::VectorXd theta,
+                                                      int iterations, int noise_order) {
+  const bool pi = a_d == 0.0;
+  const Eigen::Index p = pi ? 2 : 3;
+  const QPolynomial S_prime = DivideByDifference(reference.sensitivity);
+  if (reference.numerator.size() <= static_cast<std::size_t>(d)) return std::nullopt;
+  const QPolynomial N_prime(reference.numerator.begin() + d, reference.numerator.end());
+  const QPolynomial D_a = pi ? QPolynomial{1.0} : QPolynomial{1.0, -a_d};
+  std::vector<QPolynomial> parts = {Multiply(Difference(1), D_a), D_a};
+  if (!pi) parts.push_back(Difference(2));
+  std::vector<QPolynomial> g;
+  std::size_t lag = 0;
+  for (const QPolynomial& part : parts) {
+    g.push_back(Multiply(part, S_prime));
+    lag = std::max(lag, g.back().size() - 1);
+  }
+  const QPolynomial h = Multiply(D_a, N_prime);
+  lag = std::max(lag, h.size() - 1);
+  // The unfiltered rows, per segment.
+  struct SegmentRows {
+    std::vector<Signal> phi, z;
+    Signal w;
+  };
+  std::vector<SegmentRows> segment_rows;
+  Eigen::Index rows = 0;
+  for (std::size_t s = 0; s < data.y.size(); ++s) {
+    if (data.y[s].size() <= lag + 4 * static_cast<std::size_t>(p)) continue;
+    SegmentRows r;
+    for (const QPolynomial& gj : g) {
+      r.phi.push_back(FirRows(gj, data.y[s], lag));
+      r.z.push_back(FirRows(gj, x[s], lag));
+    }
+    r.w = FirRows(h, data.u[s], lag);
+    rows += static_cast<Eigen::Index>(r.w.size());
+    segment_rows.push_back(std::move(r));
+  }
+  if (rows < 10 * p) return std::nullopt;
+  std::optional<RefinedInstrumental> out;
+  QPolynomial A_h = {1.0};  // the noise model's inverse: white at first
+  for (int it = 0; it < iterations; ++it) {
+    QPolynomial c(1, 0.0);
+    for (std::size_t j = 0; j < parts.size(); ++j) {
+      if (c.size() < parts[j].size()) c.resize(parts[j].size(), 0.0);
+      for (std::size_t m = 0; m < parts[j].size(); ++m)
+        c[m] += theta(static_cast<Eigen::Index>(j)) * parts[j][m];
+    }
+    QPolynomial F_den = Multiply(c, S_prime);
+    if (!(std::abs(F_den[0]) > 0)) return out;
+    const double lead = F_den[0];
+    for (double& v : F_den) v /= lead;
+    // A controller zero outside the unit circle (reflected: the same
+    // magnitude, so the same weighting) would make F grow without bound.
+    F_den = Stabilised(F_den, kAuxiliaryStabilisedRadius);
+    const QPolynomial F_num = A_h;
+    RefinedInstrumental r;
+    r.reg.Phi.resize(rows, p);
+    r.reg.Z.resize(rows, p);
+    r.reg.t.resize(rows);
+    Eigen::Index row = 0;
+    for (const SegmentRows& sr : segment_rows) {
+      const std::size_t n = sr.w.size();
+      const Signal nuisance = Filter(F_num, F_den, Signal(n, 1.0));
+      const double nn = std::inner_product(nuisance.begin(), nuisance.end(), nuisance.begin(), 0.0);
+      const auto filtered = [&](const Signal& column) {
+        Signal f = Filter(F_num, F_den, column);
+        const double a = std::inner_product(nuisance.begin(), nuisance.end(), f.begin(), 0.0) / nn;
+        for (std::size_t k = 0; k < n; ++k) f[k] -= a * nuisance[k];
+        return f;
+      };
+      for (Eigen::Index j = 0; j < p; ++j) {
+        const Signal fphi = filtered(sr.phi[static_cast<std::size_t>(j)]);
+        const Signal fz = filtered(sr.z[static_cast<std::size_t>(j)]);
+        for (std::size_t k = 0; k < n; ++k) {
+          r.reg.Phi(row + static_cast<Eigen::Index>(k), j) = fphi[k];
+          r.reg.Z(row + static_cast<Eigen::Index>(k), j) = fz[k];
+        }
+      }
+      const Signal fw = filtered(sr.w);
+      for (std::size_t k = 0; k < n; ++k) r.reg.t(row + static_cast<Eigen::Index>(k)) = fw[k];
+      row += static_cast<Eigen::Index>(n);
+      r.reg.segment_end.push_back(row);
+      ++r.reg.segments;
+    }
+    r.reg.transient_rows = static_cast<int>(lag);
+    try {
+      r.theta = SolveScaled(r.reg.Z, r.reg.Phi, r.reg.t);
+      r.covariance = Covariance(r.reg, r.reg.Z, r.reg.t - r.reg.Phi * r.theta);
+    } catch (const std::invalid_argument&) {
+      return out;
+    }
+    if (!(r.theta(0) > 0 && r.theta(1) > 0) || !r.theta.allFinite()) return out;
+    theta = r.theta;
+    out = std::move(r);
+    if (noise_order > 0 && it + 1 < iterations) {
+      // The equation error's colour, for the next pass: its rows through
+      // 1 / (c S') alone, relative to each segment's mean.
+      std::vector<Signal> residuals;
+      for (const SegmentRows& sr : segment_rows) {
+        Signal e = sr.w;
+        for (Eigen::Index j = 0; j < p; ++j)
+          for (std::size_t k = 0; k < e.size(); ++k)
+            e[k] -= theta(j) * sr.phi[static_cast<std::size_t>(j)][k];
+        const double mean = std::accumulate(e.begin(), e.end(), 0.0) / static_cast<double>(e.size());
+        for (double& v : e) v -= mean;
+        residuals.push_back(Filter({1.0}, F_den, e));
+      }
+      A_h = ResidualAr(residuals, noise_order);
+    }
+  }
+  return out;
+}
+
 // Step response of a discrete closed loop over `samples`.
 Signal DiscreteStep(const TransferFunction& tf, int samples) {
   return StepResponse(tf, samples * tf.sample_time_s).output;
@@ -550,6 +745,11 @@ void VrftOptions::Validate() const {
     problem << "max_auxiliary_delay = " << max_auxiliary_delay << " must lie in [1, 8]; ";
   if (max_auxiliary_order < 1 || max_auxiliary_order > 6)
     problem << "max_auxiliary_order = " << max_auxiliary_order << " must lie in [1, 6]; ";
+  if (noise_model_order < 0 || noise_model_order > 16)
+    problem << "noise_model_order = " << noise_model_order << " must lie in [0, 16]; ";
+  if (instrumental_refinement_iterations < 0 || instrumental_refinement_iterations > 20)
+    problem << "instrumental_refinement_iterations = " << instrumental_refinement_iterations
+            << " must lie in [0, 20]; ";
   if (auxiliary_iterations < 0 || auxiliary_iterations > 20)
     problem << "auxiliary_iterations = " << auxiliary_iterations << " must lie in [0, 20]; ";
   if (!(determined_relative_error > 0)) problem << "determined_relative_error must be > 0; ";
@@ -633,6 +833,9 @@ std::optional<VrftReference> VrftSlowPoleReferenceFor(double p, double settling_
     const double zero = p * iz / (kZeros + 1.0);
     for (int ig = 0; ig <= kGains; ++ig) {
       const double n0 = std::pow(10.0, -4.0 + 4.3 * ig / kGains);
+      // A larger n0 than the least found so far cannot be taken (and the
+      // fastest is only wanted when none settles).
+      if (best && n0 >= best->n0) break;
       VrftReference r = VrftSlowPoleReference(p, n0, zero, d);
       if (!(PoleRadius(r.denominator) <= max_pole_radius)) continue;
       const auto [step, disturbance] = ReferenceSettling(r, band, horizon);
@@ -817,13 +1020,14 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
                                 ": the slow-pole reference was asked for, and the data's "
                                 "auxiliary model has no slow real pole");
   // The references in the order they are tried (each made when its turn
-  // comes): the integrator's, then slow-pole references at 0.6, 0.75 and 1
-  // of the settling target, the after-switch response (an offset state,
-  // not only a step) needing the room.
+  // comes): the integrator's, then slow-pole references from the slowest
+  // (1 of the settling target) down to 0.6 of it. The slowest that the
+  // predicted loop meets the spec with is taken: a faster T_d than needed
+  // asks for more integral and less phase margin behind a converter lag.
   std::vector<double> slow_pole_fractions;
   double max_radius = 0.0;
   if (slow_pole > 0 && options.reference_kind != "integrator") {
-    slow_pole_fractions = {0.6, 0.75, 1.0};
+    slow_pole_fractions = {1.0, 0.9, 0.8, 0.7, 0.6};
     // Its poles must let the filters' transient die out within a third of
     // the median segment, or too few rows are left.
     const double transient_max = static_cast<double>(median_segment_samples) / 3.0;
@@ -853,11 +1057,12 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
   const double median_phase_s = static_cast<double>(median_segment_samples) * T;
   std::string last_problem = "no derivative pole gave valid gains";
   // The best controller for one reference model over the derivative poles.
-  const auto design_for = [&](const VrftReference& reference) {
+  const auto design_for = [&](const VrftReference& reference,
+                              const std::vector<double>& derivative_poles) {
     const TransferFunction reference_tf = reference.InZ(T);
     const ReferenceSignals filtered = FilterForReference(data, x, A_u, reference, d);
     std::optional<Candidate> best;
-    for (double a_d : options.derivative_poles) {
+    for (double a_d : derivative_poles) {
       Candidate c;
       c.reference = reference;
       c.a_d = a_d;
@@ -935,6 +1140,11 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
   const auto rank = [&](const Candidate& c) {
     if (!c.prediction.stable) return 3;
     const bool step = c.prediction.settling_time_s <= phase_spec.settling_time_s;
+    // The slow-pole references' step must leave room for the response
+    // after a phase change (an offset state, not only a step).
+    const bool room = c.reference.kind != "slow pole" ||
+                      c.prediction.settling_time_s <= kAfterSwitchRoom * phase_spec.settling_time_s;
+    if (step && !room) return 1;
     const bool disturbance = c.disturbance.settling_time_s <= phase_spec.settling_time_s;
     return step && disturbance ? 0 : step ? 1 : 2;
   };
@@ -943,7 +1153,18 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
     const std::optional<VrftReference> reference = reference_at(i);
     if (!reference) continue;
     any_slow_pole = any_slow_pole || reference->kind == "slow pole";
-    std::optional<Candidate> c = design_for(*reference);
+    // A slow-pole reference that a faster one may follow is first judged
+    // with the PI alone (the derivative poles cost most of the design);
+    // only the one taken is designed over them all.
+    const bool more_follow = reference->kind == "slow pole" && i + 1 < tries;
+    const bool pi_only = options.derivative_poles.size() > 1 && more_follow;
+    std::optional<Candidate> c =
+        design_for(*reference, pi_only ? std::vector<double>{options.derivative_poles.front()}
+                                       : options.derivative_poles);
+    if (c && pi_only && rank(*c) == 0) {
+      std::optional<Candidate> full = design_for(*reference, options.derivative_poles);
+      if (full && rank(*full) == 0) c = std::move(full);
+    }
     if (!c) continue;
     if (!best || rank(*c) < rank(*best) ||
         (rank(*c) == 2 && rank(*best) == 2 &&
@@ -962,6 +1183,56 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
   const bool use_slow_pole = result.reference.kind == "slow pole";
 
   Candidate& c = *best;
+  // The optimal instrumental variables (RefineInstrumental), from the
+  // basic estimate, for the reference and a_d chosen. They are taken when
+  // they agree with the basic estimate within kRefinedAgreement of its
+  // standard errors: for a controller in the class both are consistent
+  // and the refined one varies less; a disagreement says the ideal
+  // controller is not in the class, where the basic estimate's limit is
+  // J_VR's minimiser (the model-reference criterion's approximation) and
+  // the refined one's is not.
+  result.theta_basic_instrumental = c.theta_iv;
+  std::optional<Eigen::MatrixXd> refined_covariance;
+  if (options.estimator == VrftEstimator::kInstrumentalVariables &&
+      options.instrumental_refinement_iterations > 0) {
+    if (c.b_i_fixed) {
+      result.instrumental_refinement = "basic: b_i is fixed";
+    } else {
+      const Eigen::MatrixXd basic_covariance =
+          Covariance(c.reg, c.reg.Z, c.reg.t - c.reg.Phi * c.theta_iv);
+      std::optional<RefinedInstrumental> refined =
+          RefineInstrumental(data, x, c.reference, d, c.a_d, c.theta_iv,
+                             options.instrumental_refinement_iterations,
+                             options.noise_model_order);
+      std::optional<PidGains> refined_gains;
+      if (refined) refined_gains = VrftGains(refined->theta, c.a_d, T);
+      if (!refined || !refined_gains) {
+        result.instrumental_refinement = "basic: the refinement gave no valid PID";
+      } else {
+        double worst = 0;
+        for (Eigen::Index j = 0; j < refined->theta.size(); ++j) {
+          const double sd = std::sqrt(basic_covariance(j, j));
+          if (sd > 0) worst = std::max(worst, std::abs(refined->theta(j) - c.theta_iv(j)) / sd);
+        }
+        result.instrumental_refinement_disagreement = worst;
+        if (worst > kRefinedAgreement) {
+          result.instrumental_refinement =
+              "basic: the refined estimate differs from it by " + std::to_string(worst) +
+              " standard errors (the ideal controller is not in the class)";
+        } else {
+          result.instrumental_refinement = "refined";
+          c.theta_iv = refined->theta;
+          c.gains = *refined_gains;
+          const TransferFunction open_loop = Series(
+              Series(DiscretePidTransferFunction(c.gains, T), SampleDelay(d, T)), g_aux);
+          c.prediction = Predict(ClosedLoop(open_loop), c.reference.InZ(T),
+                                 phase_spec.settling_band, horizon);
+          c.disturbance = StepDisturbanceResponse(g_aux, c.gains, d, phase_spec.settling_band);
+          refined_covariance = refined->covariance;
+        }
+      }
+    }
+  }
   result.a_d = c.a_d;
   result.theta_instrumental = c.theta_iv;
   result.theta_least_squares = c.theta_ls;
@@ -974,8 +1245,12 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
   result.transient_rows_per_segment = c.reg.transient_rows;
   const Eigen::VectorXd residual = c.reg.t - c.reg.Phi * result.theta;
   result.vrft_cost = residual.squaredNorm() / static_cast<double>(residual.size());
-  result.covariance = Covariance(
-      c.reg, options.estimator == VrftEstimator::kLeastSquares ? c.reg.Phi : c.reg.Z, residual);
+  if (refined_covariance) {
+    result.covariance = *refined_covariance;
+  } else {
+    result.covariance = Covariance(
+        c.reg, options.estimator == VrftEstimator::kLeastSquares ? c.reg.Phi : c.reg.Z, residual);
+  }
   result.Kp_relative_error = std::sqrt(result.covariance(0, 0)) / std::abs(result.theta(0));
   result.b_i_relative_error = std::sqrt(result.covariance(1, 1)) / std::abs(result.theta(1));
   result.b_i_determined =

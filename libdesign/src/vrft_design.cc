@@ -225,6 +225,13 @@ Json VrftPhaseToJson(const VrftPhaseResult& r) {
   j["a_d"] = r.a_d;
   j["theta"] = Vector(r.theta);
   j["theta_instrumental_variables"] = Vector(r.theta_instrumental);
+  if (!r.instrumental_refinement.empty()) {
+    // Only when the refinement was asked for: other designs keep their bytes.
+    j["theta_basic_instrumental_variables"] = Vector(r.theta_basic_instrumental);
+    j["instrumental_refinement"] = r.instrumental_refinement;
+    j["instrumental_refinement_disagreement"] =
+        JsonNumber(r.instrumental_refinement_disagreement);
+  }
   j["theta_least_squares"] = Vector(r.theta_least_squares);
   j["least_squares_Kp_bias"] = JsonNumber(r.least_squares_Kp_bias);
   j["Kp_relative_standard_error"] = JsonNumber(r.Kp_relative_error);

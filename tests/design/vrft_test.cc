@@ -72,6 +72,15 @@ TEST(VrftConsistency, NoiseFreeArcDataGiveTheIdealPiToOnePartInAMillion) {
   EXPECT_NEAR(r.theta_instrumental(1) / ideal(1), 1.0, kExact) << r.message;
   EXPECT_NEAR(r.theta_least_squares(0) / ideal(0), 1.0, kExact);
   EXPECT_NEAR(r.theta_least_squares(1) / ideal(1), 1.0, kExact);
+  // The refined (optimal) instrumental variables hold the same equation
+  // without a filter transient: exact as well, and taken (they agree with
+  // the basic estimate).
+  options.instrumental_refinement_iterations = 3;
+  const VrftPhaseResult refined = DesignPhaseVrft(Phase::kArc, segments.arc, spec, options);
+  EXPECT_EQ(refined.instrumental_refinement, "refined") << refined.message;
+  EXPECT_NEAR(refined.theta_instrumental(0) / ideal(0), 1.0, kExact);
+  EXPECT_NEAR(refined.theta_instrumental(1) / ideal(1), 1.0, kExact);
+  EXPECT_NEAR(refined.theta_basic_instrumental(0) / ideal(0), 1.0, kExact);
 }
 
 }  // namespace

@@ -161,6 +161,14 @@ struct VrftOptions {
   // now and then, and T_d then asks for less than the loop can do.
   int max_auxiliary_delay = 1;
   int auxiliary_iterations = 3;   // refined IV passes
+  // Passes of the optimal (refined) instrumental variables (docs/vrft.md)
+  // from the basic estimate; 0, the default: the basic estimate. On the
+  // paper's arc with 3 A of noise the refinement lowers b_i's spread and
+  // not Kp's (docs/vrft.md gives the figures), so it is not the default.
+  int instrumental_refinement_iterations = 0;
+  // The order of the AR noise model the refinement fits to its equation
+  // error (0: white noise assumed).
+  int noise_model_order = 4;
   // A gain whose relative standard error exceeds this is "not well
   // determined by these logs".
   double determined_relative_error = 0.2;
@@ -199,6 +207,14 @@ struct VrftPhaseResult {
   Eigen::MatrixXd covariance;    // of theta
   Eigen::VectorXd theta_least_squares;
   Eigen::VectorXd theta_instrumental;
+  // The basic instrumental-variables estimate (instruments x = G_aux E_W
+  // through the VRFT filters), the refinement's start.
+  Eigen::VectorXd theta_basic_instrumental;
+  // "refined", or "basic: " and why the refined estimate was not taken
+  // (empty: no refinement asked for).
+  std::string instrumental_refinement;
+  // max over the gains of |refined - basic| / the basic standard error.
+  double instrumental_refinement_disagreement = 0;
   // theta_LS / theta_IV - 1 for Kp: the errors-in-variables bias.
   double least_squares_Kp_bias = 0;
   PidGains gains;
