@@ -224,14 +224,24 @@ std::vector<double> ScheduleGrid(const ModelFamily& family, const std::vector<do
       throw InputError(where + ": set-points must be strictly ascending, found " +
                        Number(grid[j - 1]) + " then " + Number(s));
     }
-    // The firmware's table holds the set-points in float: two that round
-    // to one float are one point.
-    if (j > 0 && !(static_cast<float>(s) > static_cast<float>(grid[j - 1]))) {
-      throw InputError(where + ": set-points " + Number(grid[j - 1]) + " and " + Number(s) +
-                       " are one in the firmware's float");
+  }
+  // The firmware's table holds the set-points in float: each grid point is
+  // designed at its float (inside the range: the float next to it inward
+  // when the nearest lies outside), and two that round to one float are
+  // one point.
+  std::vector<double> exact(grid.size());
+  for (std::size_t j = 0; j < grid.size(); ++j) {
+    float f = static_cast<float>(grid[j]);
+    if (!family.Covers(f)) {
+      f = std::nextafter(f, static_cast<float>(f > grid[j] ? -INFINITY : INFINITY));
+    }
+    exact[j] = f;
+    if (j > 0 && !(exact[j] > exact[j - 1])) {
+      throw InputError(where + ": set-points " + Number(grid[j - 1]) + " and " +
+                       Number(grid[j]) + " are one in the firmware's float");
     }
   }
-  return grid;
+  return exact;
 }
 
 ModelUncertainty FamilyUncertainty(const ModelFamily& family, double set_point) {

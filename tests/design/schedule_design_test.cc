@@ -347,6 +347,14 @@ TEST(ScheduleGrid, RefusesGridsTheFamilyDoesNotCover) {
     EXPECT_THAT(e.what(), HasSubstr("strictly ascending"));
   }
   EXPECT_THROW(ScheduleGrid(family, {4, 4, 10}, "--grid"), InputError);
+  // Each point the float the firmware's table holds, inside the range.
+  const std::vector<double> rounded = ScheduleGrid(family, {4, 6.1, 10}, "--grid");
+  EXPECT_EQ(rounded[1], static_cast<double>(6.1f));
+  const ModelFamily odd = ScheduleTestFamily({4.1, 7, 10.1}, 3.0, 0.3);
+  for (const double s : ScheduleGrid(odd, {}, "--grid")) {
+    EXPECT_EQ(s, static_cast<double>(static_cast<float>(s)));
+    EXPECT_TRUE(odd.Covers(s)) << s;
+  }
   EXPECT_THROW(ScheduleGrid(family, {7}, "--grid"), InputError);
   EXPECT_THROW(ScheduleGrid(family, {4, std::nan(""), 10}, "--grid"), InputError);
 }

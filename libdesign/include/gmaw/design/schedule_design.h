@@ -93,6 +93,9 @@ struct ScheduleOptions {
 // family's logged set-points. Throws InputError (naming `where`, e.g.
 // "--grid") unless it has at least 2 and at most kMaxSchedulePoints
 // values, finite, strictly ascending and each inside the family's range.
+// Each is returned as the float the firmware's table holds (the float next
+// to it inward when the nearest lies outside the range), so that 6.1 is
+// 6.099999904632568: the point designed is the point the firmware runs.
 std::vector<double> ScheduleGrid(const ModelFamily& family, const std::vector<double>& asked,
                                  const std::string& where);
 
