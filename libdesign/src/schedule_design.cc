@@ -473,7 +473,18 @@ ScheduleDesign DesignSchedule(const ModelFamily& family, const ControlSpec& spec
     }
     if (!d.meets_spec) {
       meets = false;
-      message << "point " << s << " " << unit << " misses the spec\n";
+      message << "point " << s << " " << unit << " misses the spec (";
+      std::string parts;
+      for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
+        if (!d.phase(p).meets_spec) {
+          parts += std::string(parts.empty() ? "" : ", ") + PhaseName(p) + " (its discrete loop or scenarios)";
+        }
+      }
+      if (!point.closed_loop_meets_spec) {
+        parts += std::string(parts.empty() ? "" : ", ") + "dI/dt in the switched closed loop";
+      }
+      message << (parts.empty() ? std::string("the switched closed loop") : parts)
+              << "; its design's message in $.schedule.points)\n";
     }
     schedule.table.push_back(ScheduledGainsOf(s, d.controller));
     const double distance = std::abs(s - family.centre());
