@@ -703,7 +703,9 @@ Figure ScheduleGainsFigure(const ScheduleDesign& schedule, Phase phase) {
   Figure figure;
   FigurePanel kp, ti, td;
   kp.title = std::string(PhaseName(phase)) + ": the schedule's gains against the set-point";
-  for (FigurePanel* panel : {&kp, &ti, &td}) panel->x_label = std::string("set-point (") + unit + ")";
+  for (FigurePanel* panel : {&kp, &ti, &td}) {
+    panel->x_label = std::string("set-point (") + unit + ")";
+  }
   kp.y_label = "Kp (V/A)";
   ti.y_label = "Ti (us)";
   td.y_label = "Td (us)";

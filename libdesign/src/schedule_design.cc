@@ -387,7 +387,8 @@ ScheduleRamp SimulateScheduleRamp(const ModelFamily& family, const ControlSpec& 
     const double slope = PhaseRampSlope_A_per_s(simulation.log, segment);
     if (!std::isfinite(slope)) continue;
     const auto w = std::min(
-        windows - 1, static_cast<std::size_t>(std::max(0.0, segment.start_s / options.ramp_window_s)));
+        windows - 1,
+        static_cast<std::size_t>(std::max(0.0, segment.start_s / options.ramp_window_s)));
     const int p = ScheduleIndex(segment.phase);
     sums[p][w] += slope;
     ++ramp.windows[w].phases[p];
@@ -477,7 +478,8 @@ ScheduleDesign DesignSchedule(const ModelFamily& family, const ControlSpec& spec
       std::string parts;
       for (Phase p : {Phase::kShortCircuit, Phase::kArc}) {
         if (!d.phase(p).meets_spec) {
-          parts += std::string(parts.empty() ? "" : ", ") + PhaseName(p) + " (its discrete loop or scenarios)";
+          parts += std::string(parts.empty() ? "" : ", ") + PhaseName(p) +
+                   " (its discrete loop or scenarios)";
         }
       }
       if (!point.closed_loop_meets_spec) {

@@ -182,9 +182,9 @@ TEST_F(ScheduleOnThePaperFamily, BetweenChecksRunTheFirmwaresInterpolatedCoeffic
   }
   const double first = kScheduleTestGrid[0] + 0.25 * (kScheduleTestGrid[1] - kScheduleTestGrid[0]);
   EXPECT_DOUBLE_EQ(schedule().between[0].set_point, first);
+  const double last_from = kScheduleTestGrid[kScheduleTestGrid.size() - 2];
   EXPECT_DOUBLE_EQ(schedule().between.back().set_point,
-                   kScheduleTestGrid[kScheduleTestGrid.size() - 2] +
-                       0.75 * (kScheduleTestGrid.back() - kScheduleTestGrid[kScheduleTestGrid.size() - 2]));
+                   last_from + 0.75 * (kScheduleTestGrid.back() - last_from));
 }
 
 TEST_F(ScheduleOnThePaperFamily, TheRampKeepsDidtWithinTwoPercentWithoutABump) {
@@ -229,8 +229,8 @@ TEST_F(ScheduleOnThePaperFamily, ScheduleJsonHasTheContractsKeys) {
                                             schedule().points[0].design.controller),
             "");
   const auto& between = j["between"][0];
-  for (const char* key :
-       {"set_point", "from", "to", "weight", "coefficients", "short_circuit", "arc", "meets_spec"}) {
+  for (const char* key : {"set_point", "from", "to", "weight", "coefficients", "short_circuit",
+                          "arc", "meets_spec"}) {
     EXPECT_TRUE(between.contains(key)) << key;
   }
   for (const char* key : {"Kp", "b_i", "a_d", "b_d", "ramp_A_per_sample"}) {

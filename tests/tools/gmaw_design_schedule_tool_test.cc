@@ -35,7 +35,8 @@ const std::string kScheduleFamily = "--model '" + kData + "procedure-family.json
 
 TEST_F(GmawDesignScheduleTool, DesignsTheScheduleOnTheGridAsked) {
 #if defined(GMAW_SANITIZER_BUILD)
-  GTEST_SKIP() << "the schedule's design and verdict run under the sanitizers in ScheduleOnThePaperFamily";
+  GTEST_SKIP() << "the schedule's design and verdict run under the sanitizers in "
+                  "ScheduleOnThePaperFamily";
 #endif
   ASSERT_EQ(Run(kScheduleFamily + " --grid 4,10 -o '" + Path("d.json") + "'"), 0) << Stderr();
   const JsonDocument doc = JsonDocument::Load(Path("d.json"));
@@ -57,7 +58,8 @@ TEST_F(GmawDesignScheduleTool, DesignsTheScheduleOnTheGridAsked) {
 // over a middle they do not fit.
 TEST_F(GmawDesignScheduleTool, ExitsThreeOnACheckBetweenThatMissesAndWritesItOnlyIfAllowed) {
 #if defined(GMAW_SANITIZER_BUILD)
-  GTEST_SKIP() << "the schedule's design and verdict run under the sanitizers in ScheduleOnThePaperFamily";
+  GTEST_SKIP() << "the schedule's design and verdict run under the sanitizers in "
+                  "ScheduleOnThePaperFamily";
 #endif
   nlohmann::json family = nlohmann::json::parse(ReadFile(kData + "procedure-family.json"));
   auto& r_arc = family["operating_points"]["family"]["R_arc_ohm"];

@@ -25,9 +25,10 @@
 //    (SetPointWeldPlant), the controller the firmware's scheduled one:
 //    s(t) read as the ADC's counts every reading period, SetPointFilter,
 //    InterpolateGains at the set-point in use whenever it changes, SetGains
-//    between steps (the firmware's main loop, set_point_input.hpp). Measured: gmaw-metrics' dI/dt per phase of the
-//    log in windows of ramp_window_s along the ramp, against the phase's
-//    ramp alpha; the largest E_W command step |E_W,k - E_W,k-1| at a step
+//    between steps (the firmware's main loop, set_point_input.hpp).
+//    Measured: gmaw-metrics' dI/dt per phase of the log in windows of
+//    ramp_window_s along the ramp, against the phase's ramp alpha; the
+//    largest E_W command step |E_W,k - E_W,k-1| at a step
 //    that follows a gain change against the largest elsewhere (steps at
 //    a phase change left out of both: the reference restarts there), and
 //    what the change itself does to E_W (the same step on the old gains).
