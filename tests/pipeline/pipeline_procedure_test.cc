@@ -108,9 +108,12 @@ TEST(PipelineOnTheSampleProcedure, BuildsTheScheduledTableIntoTheFirmware) {
   EXPECT_GT(fs::file_size(kProcedureOut / "gmaw_fw.elf"), 0u);
 }
 
-TEST(PipelineOnTheSampleProcedure, ReportsTheParametersAgainstTheSetPoint) {
+TEST(PipelineOnTheSampleProcedure, ReportsTheParametersAndTheGainsAgainstTheSetPoint) {
   const std::string report = ReadFile((kProcedureOut / "report.html").string());
-  for (const char* name : {"R_arc_ohm against the set-point", "E_ac_V against the set-point"}) {
+  for (const char* name : {"R_arc_ohm against the set-point", "E_ac_V against the set-point",
+                           "short circuit: Kp, Ti and Td against the set-point",
+                           "arc: Kp, Ti and Td against the set-point",
+                           "in each window of the ramp"}) {
     EXPECT_NE(report.find(name), std::string::npos) << name;
   }
 }

@@ -312,9 +312,18 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
              std::ostringstream out;
              DesignCommandResult result = RunDesignCommand(design, out);
              run.vrft = result.vrft;
+             run.schedule = result.schedule;
              run.design = std::move(result.design);
              run.design_sources = result.sources;
              run.design_sources.model_path = "model.json";
+             if (run.schedule) {
+               if (!run.schedule->meets_spec && !options.allow_miss) {
+                 throw UnusableResult("the gain schedule misses its spec: " +
+                                      run.schedule->message);
+               }
+               return "a gain schedule over " + std::to_string(run.schedule->points.size()) +
+                      " set-points: " + run.schedule->message + " -> design.json";
+             }
              if (!run.design->meets_spec && !options.allow_miss) {
                throw UnusableResult("the design misses its spec: " + run.design->message);
              }

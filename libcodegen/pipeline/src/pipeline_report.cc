@@ -265,6 +265,7 @@ void WriteReport(const std::string& path, const PipelineRun& run) {
     report.AddHeading("The controller design");
     report.Append(DesignReport(*run.design, run.design_sources));
     if (run.vrft) AddVrftSection(report, *run.vrft, &*run.design, nullptr);
+    if (run.schedule) AddScheduleSection(report, *run.schedule);
   }
   AddMetrics(report, run);
   AddFirmware(report, run);

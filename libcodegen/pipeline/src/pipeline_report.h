@@ -10,6 +10,7 @@
 #include "gmaw/design/closed_loop_simulation.h"
 #include "gmaw/design/controller_design.h"
 #include "gmaw/design/design_file.h"
+#include "gmaw/design/schedule_design.h"
 #include "gmaw/design/vrft_design.h"
 #include "gmaw/ident/identification_run.h"
 #include "gmaw/log/weld_log.h"
@@ -26,6 +27,9 @@ struct PipelineRun {
   IdentificationResult identification;
   std::optional<ControllerDesign> design;
   std::optional<VrftDesign> vrft;  // --method vrft
+  // Logs at several set-points: the gain schedule (`design` is its top
+  // level, the grid point nearest the family's centre).
+  std::optional<ScheduleDesign> schedule;
   DesignSources design_sources;
   std::string machine_name;  // the machine the gain table was generated for
   std::string staged_firmware;
