@@ -106,7 +106,7 @@ nlohmann::ordered_json EvaluationToJson(const ControllerDesign& evaluation,
 //               "didt_tolerance", "target_didt_A_per_s", "windows": [...],
 //               "plant_updates", "message" },
 //     "meets_spec", "message" }
-// (docs/drafts/set_points_contract.md).
+// (docs/INTERFACES.md, "Set-points").
 nlohmann::ordered_json ScheduleToJson(const ScheduleDesign& schedule, double peak_sensitivity_max);
 nlohmann::ordered_json ScheduleDesignToJson(const ScheduleDesign& schedule,
                                             const DesignSources& sources,

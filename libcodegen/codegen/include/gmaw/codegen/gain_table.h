@@ -17,7 +17,7 @@
 //                     design's own code) and must equal $.controller number
 //                     for number, or the design is refused
 //   $.schedule        the gain schedule, when the design has one
-//                     (docs/drafts/set_points_contract.md, "design.json"):
+//                     (docs/INTERFACES.md, "design.json's \"schedule\""):
 //                     its variable and unit, and every grid point's
 //                     set_point, gains ($.schedule.points[i].short_circuit.
 //                     gains, .arc.gains), controller (exact, as
@@ -31,7 +31,7 @@
 //                     path (InputError, exit 2); the grid must be strictly
 //                     ascending, of 1 to 16 points (ScheduleIsValid)
 // and the design file's own sha256. Unknown keys are refused
-// (RejectUnknownDesignKeys; in $.schedule and its points, the contract's).
+// (RejectUnknownDesignKeys; in $.schedule and its points, the keys of docs/INTERFACES.md).
 //
 // Every float goes into the header as a hexadecimal literal
 // (ExactFloatLiteral), so the firmware runs the very bits the design
