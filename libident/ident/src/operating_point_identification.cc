@@ -119,8 +119,10 @@ std::vector<std::optional<SetPoint>> ResolveLogSetPoints(
     const std::vector<WeldLog>& logs, const SetPointFlags& flags,
     const std::vector<std::string>& other_paths) {
   for (const auto& [path, set_point] : flags.per_log) {
+    // A named copy: clang 14 does not capture a structured binding.
+    const std::string& flag_path = path;
     const bool is_log = std::any_of(logs.begin(), logs.end(),
-                                    [&](const WeldLog& log) { return log.path == path; });
+                                    [&](const WeldLog& log) { return log.path == flag_path; });
     const bool is_other = std::find(other_paths.begin(), other_paths.end(), path) != other_paths.end();
     if (!is_log && !is_other) {
       throw InputError(FlagText(path + "=" + FormatSetPoint(set_point)) + ": " + path +
