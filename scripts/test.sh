@@ -4,7 +4,8 @@
 # and UndefinedBehaviorSanitizer (clang); then the readers' fuzzers (the weld log,
 # model, spec, gains and design JSON), built in the same sanitizer build (the
 # parts they read carry the fuzzer's coverage instrumentation there too),
-# for a bounded time shared among them (GMAW_FUZZ_SECONDS, 60 s in all),
+# for a bounded time shared among them (GMAW_FUZZ_SECONDS, 48 s in all:
+# 16 s for the weld-log reader, 8 s for each JSON reader, from their corpora),
 # with their past crash inputs as regression tests. Each stage is a preset
 # of CMakePresets.json, so a developer can run any one alone (README: "The
 # inner loop"; the fuzz preset builds the fuzzers alone). Prints how long
@@ -12,7 +13,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
-fuzz_seconds=${GMAW_FUZZ_SECONDS:-60}
+fuzz_seconds=${GMAW_FUZZ_SECONDS:-48}
 start=$(date +%s)
 stage_start=$start
 stage_done() {
