@@ -5,37 +5,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <string>
 #include <vector>
 
+#include "gmaw/core/chi_square.h"
 #include "gmaw/core/number_text.h"
 
 namespace gmaw::ident_internal {
 namespace {
 
 std::string G(double value) { return FormatDouble("%.3g", value); }
-
-// P(chi^2_dof > x), exactly for a whole number of degrees of freedom.
-double ChiSquareSurvival(double x, int dof) {
-  if (!(x > 0)) return 1.0;
-  const double h = x / 2;
-  double sum = 0, term = 0;
-  if (dof % 2 == 0) {
-    term = 1;
-    for (int j = 0; j < dof / 2; ++j) {
-      if (j > 0) term *= h / j;
-      sum += term;
-    }
-    return std::min(1.0, std::exp(-h) * sum);
-  }
-  term = std::sqrt(x) * std::sqrt(2.0 / std::numbers::pi);
-  for (int j = 0; 2 * j + 3 <= dof; ++j) {
-    if (j > 0) term *= x / (2 * j + 1);
-    sum += term;
-  }
-  return std::min(1.0, std::erfc(std::sqrt(h)) + std::exp(-h) * sum);
-}
 
 // The current's noise sd in one phase's segments, from its second
 // differences (6 sigma^2 for white noise; median of chi^2_1 = 0.4549).
