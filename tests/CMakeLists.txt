@@ -122,8 +122,12 @@ if(TARGET gmaw-pipeline AND TARGET gmaw_firmware)
   # model family, the gain schedule and the scheduled firmware.
   set(GMAW_PIPELINE_PROCEDURE_DIR ${CMAKE_CURRENT_BINARY_DIR}/pipeline-procedure)
   add_test(NAME pipeline_procedure_run
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_pipeline_procedure.sh
-                   $<TARGET_FILE:gmaw-pipeline> ${PROJECT_SOURCE_DIR} ${GMAW_PIPELINE_PROCEDURE_DIR})
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_pipeline_sample.sh
+                   $<TARGET_FILE:gmaw-pipeline> ${PROJECT_SOURCE_DIR} ${GMAW_PIPELINE_PROCEDURE_DIR}
+                   --machine ${PROJECT_SOURCE_DIR}/data/machine-paper.json
+                   ${PROJECT_SOURCE_DIR}/data/procedure-4.csv
+                   ${PROJECT_SOURCE_DIR}/data/procedure-7.csv
+                   ${PROJECT_SOURCE_DIR}/data/procedure-10.csv)
   set_tests_properties(pipeline_procedure_run PROPERTIES
     FIXTURES_SETUP pipeline_procedure LABELS firmware TIMEOUT 600 RUN_SERIAL ON)
   set_property(TARGET gmaw_pipeline_tests APPEND PROPERTY COMPILE_DEFINITIONS

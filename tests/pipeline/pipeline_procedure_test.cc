@@ -1,7 +1,7 @@
 // The main job on the sample procedure: data/procedure-{4,7,10}.csv, three
 // open-loop logs at three wire-feed speeds simulated from
 // data/procedure-family.json (the fixture pipeline_procedure_run,
-// tests/run_pipeline_procedure.sh). What it must give: a model per
+// tests/run_pipeline_sample.sh with the three logs). What it must give: a model per
 // operating point and the family between them, a gain schedule that meets
 // the spec at every grid point, between them and along a wire-feed ramp,
 // and a firmware built with it.
