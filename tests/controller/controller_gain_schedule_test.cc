@@ -134,21 +134,25 @@ TEST(InterpolateGains, BetweenGridPointsEveryNumberLiesBetweenItsNeighboursAndIs
   EXPECT_GT(checked, 150);
 }
 
+ControllerConfig ScheduleTestConfig(const ScheduledGains& g) {
+  ControllerConfig c;
+  c.sample_time_s = static_cast<float>(kScheduleSampleTime_s);
+  c.short_circuit = g.short_circuit;
+  c.arc = g.arc;
+  c.arc_floor_current_A = g.arc_floor_current_A;
+  c.detector.u_arc_threshold_V = 14.4f;
+  SetGradientFilter(c.detector, 20e-6, kScheduleSampleTime_s);
+  c.detector.short_circuit_gradient_A_per_s = 30000.0f;
+  return c;
+}
+
 TEST(InterpolateGains, HoldsTheRangesTheControllerAsksBetweenGridPoints) {
   const ScheduleTestGrid grid;
   for (int step = 0; step <= 600; ++step) {
     const float s = 4.0f + 0.01f * static_cast<float>(step);
     const ScheduledGains g = InterpolateGains(grid.points, grid.kSize, s);
     ASSERT_TRUE(ScheduleIsValid(&g, 1)) << "at " << s;
-    ControllerConfig c;
-    c.sample_time_s = static_cast<float>(kScheduleSampleTime_s);
-    c.short_circuit = g.short_circuit;
-    c.arc = g.arc;
-    c.arc_floor_current_A = g.arc_floor_current_A;
-    c.detector.u_arc_threshold_V = 14.4f;
-    SetGradientFilter(c.detector, 20e-6, kScheduleSampleTime_s);
-    c.detector.short_circuit_gradient_A_per_s = 30000.0f;
-    ASSERT_TRUE(ControllerConfigIsValid(c)) << "at " << s;
+    ASSERT_TRUE(ControllerConfigIsValid(ScheduleTestConfig(g))) << "at " << s;
   }
 }
 
@@ -273,18 +277,6 @@ TEST(DiscretePidSetCoefficients, WithoutTheTransferTheOutputWouldJump) {
   naive.Init(grid.points[2].short_circuit.pid, -1e9f, 1e9f);
   naive.Reset(kept.integral_V(), 3.0f);
   EXPECT_GT(std::fabs(naive.Step(3.0f) - kept.Step(3.0f)), 0.5f);
-}
-
-ControllerConfig ScheduleTestConfig(const ScheduledGains& g) {
-  ControllerConfig c;
-  c.sample_time_s = static_cast<float>(kScheduleSampleTime_s);
-  c.short_circuit = g.short_circuit;
-  c.arc = g.arc;
-  c.arc_floor_current_A = g.arc_floor_current_A;
-  c.detector.u_arc_threshold_V = 14.4f;
-  SetGradientFilter(c.detector, 20e-6, kScheduleSampleTime_s);
-  c.detector.short_circuit_gradient_A_per_s = 30000.0f;
-  return c;
 }
 
 TEST(SwitchedCurrentControllerSetGains, TheRampAndFloorTakeEffectAtTheNextPhaseChange) {
