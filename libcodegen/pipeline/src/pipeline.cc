@@ -316,16 +316,14 @@ PipelineSummary RunPipeline(PipelineOptions options, std::ostream& progress) {
              run.design = std::move(result.design);
              run.design_sources = result.sources;
              run.design_sources.model_path = "model.json";
-             if (run.schedule) {
-               if (!run.schedule->meets_spec && !options.allow_miss) {
-                 throw UnusableResult("the gain schedule misses its spec: " +
-                                      run.schedule->message);
-               }
-               return "a gain schedule over " + std::to_string(run.schedule->points.size()) +
-                      " set-points: " + run.schedule->message + " -> design.json";
-             }
+             // A schedule's top level carries its verdict and message
+             // (ScheduleTopLevelDesign): a miss anywhere is the design's.
              if (!run.design->meets_spec && !options.allow_miss) {
                throw UnusableResult("the design misses its spec: " + run.design->message);
+             }
+             if (run.schedule) {
+               return "a gain schedule over " + std::to_string(run.schedule->points.size()) +
+                      " set-points: " + run.schedule->message + " -> design.json";
              }
              return run.design->message + " -> design.json";
            }) &&
