@@ -4,7 +4,7 @@
 // gmaw-design --model M.json --spec S.json --evaluate G.json [--json] [--report R.html]
 // gmaw-design --from-logs LOG... --spec S.json [--model M.json] -o D.json [--report R.html]
 // gmaw-design --from-logs LOG... --spec S.json --plan-experiment [--precision 0.01]
-//             [--estimator instrumental-variables|least-squares]
+//             [--estimator output-error|instrumental-variables|least-squares]
 //
 // Designs the switched PID (one per phase) by root locus, verifies it in
 // discrete time as the firmware runs it and in the switched closed loop,
@@ -74,11 +74,14 @@ inline void AddDesignOptions(CLI::App& app, DesignToolOptions& options) {
                  "the zero-order hold; more for a converter or sensor lag)")
       ->check(CLI::Range(1, 8));
   app.add_option("--estimator", c.vrft.estimator,
-                 "with --from-logs: instrumental-variables (default: consistent with the "
-                 "current's noise) or least-squares (biased by it: a design whose Kp is off "
-                 "by more than 10 % is refused, exit 3)")
+                 "with --from-logs: output-error (default: the VRFT criterion on the current "
+                 "simulated by an output-error model of the logs, consistent with the "
+                 "current's noise and of the least variance), instrumental-variables "
+                 "(consistent, some ten times the variance) or least-squares (biased by the "
+                 "noise: a design whose Kp is off by more than 10 % is refused, exit 3)")
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, VrftEstimator>{
+              {"output-error", VrftEstimator::kOutputError},
               {"instrumental-variables", VrftEstimator::kInstrumentalVariables},
               {"least-squares", VrftEstimator::kLeastSquares}},
           CLI::ignore_case));

@@ -41,6 +41,8 @@
 # second); 3 sets x 5 seeds take about 35 s on 2 cores with the nominal
 # design alone, about 105 s with --robust as well (2026-12-22).
 # PHYSICAL_CHAIN_KEEP=1 keeps the runs' files and says where.
+# PHYSICAL_CHAIN_VRFT=1 adds the data-driven design (gmaw-design
+# --from-logs, below) beside the nominal and robust ones.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build/release}
@@ -106,6 +108,14 @@ if grep -Eq '(^|[[:space:],])--robust([[:space:],=]|$)' <<<"$help_text"; then
 else
   echo "robust: not available in this build" >&2
 fi
+# PHYSICAL_CHAIN_VRFT=1: a third design, VRFT from two excited logs of
+# the same physical process (gmaw-sim --excitation prbs, +/- 3 V about the
+# set's E_W, a 3-sample clock, 2 s at 100 kHz, 3 A of current noise: the
+# issue's experiment; seeds 100 + 2 seed and 101 + 2 seed), judged on the
+# model gmaw-ident fitted (--model) and run in the same closed loop.
+if [[ ${PHYSICAL_CHAIN_VRFT:-0} == 1 ]]; then
+  designs+=(vrft)
+fi
 # The nominal design alone: gmaw-design takes the robust one for a phase
 # that fails a scenario unless told not to.
 nominal_flags=()
@@ -153,7 +163,18 @@ PY
     for kind in "${designs[@]}"; do
       flags=(--allow-miss)
       if [[ $kind == robust ]]; then flags+=(--robust); else flags+=("${nominal_flags[@]}"); fi
-      if [[ $(<"$dir/ident.rc") == 0 ]]; then
+      if [[ $kind == vrft && $(<"$dir/ident.rc") == 0 ]]; then
+        for k in 0 1; do
+          "$sim" --process physical --physical "$physical" --e-w-V "$e_w" --excitation prbs \
+            --amplitude-V 3 --band-high-Hz 14000 --rate-Hz 100000 --duration-s 2 \
+            --current-noise-A 3 --seed $((100 + 2 * seed + k)) -o "$dir/prbs$k.csv" \
+            >/dev/null 2>>"$dir/prbs.err"
+        done
+        run "$dir/design-$kind.rc" "$design" --from-logs "$dir/prbs0.csv" "$dir/prbs1.csv" \
+          --model "$dir/model.json" --spec "$spec" -o "$dir/design-$kind.json" --allow-miss \
+          >"$dir/design-$kind.out" 2>&1
+        rm -f "$dir/prbs0.csv" "$dir/prbs1.csv"
+      elif [[ $(<"$dir/ident.rc") == 0 ]]; then
         run "$dir/design-$kind.rc" "$design" --model "$dir/model.json" --spec "$spec" \
           -o "$dir/design-$kind.json" "${flags[@]}" >"$dir/design-$kind.out" 2>&1
       else

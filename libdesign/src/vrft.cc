@@ -1,6 +1,7 @@
 #include "gmaw/design/vrft.h"
 
 #include <algorithm>
+#include <complex>
 #include <numeric>
 #include <cmath>
 #include <limits>
@@ -43,11 +44,37 @@ QPolynomial Delay(int n) {
 // y = (numerator / denominator) x from rest, denominator[0] = 1.
 Signal Filter(const QPolynomial& numerator, const QPolynomial& denominator, const Signal& x) {
   Signal y(x.size(), 0.0);
-  for (std::size_t k = 0; k < x.size(); ++k) {
+  const std::size_t nb = numerator.size(), na = denominator.size();
+  const std::size_t warm = std::min(x.size(), std::max(nb, na));
+  for (std::size_t k = 0; k < warm; ++k) {
     double v = 0;
-    for (std::size_t i = 0; i < numerator.size() && i <= k; ++i) v += numerator[i] * x[k - i];
-    for (std::size_t i = 1; i < denominator.size() && i <= k; ++i) v -= denominator[i] * y[k - i];
+    for (std::size_t i = 0; i < nb && i <= k; ++i) v += numerator[i] * x[k - i];
+    for (std::size_t i = 1; i < na && i <= k; ++i) v -= denominator[i] * y[k - i];
     y[k] = v;
+  }
+  // Past the first samples every lag lies in the signal: the same sums
+  // without the bounds.
+  const double* b = numerator.data();
+  const double* a = denominator.data();
+  // Two partial sums each: the recursion's latency, not its arithmetic,
+  // sets the speed.
+  for (std::size_t k = warm; k < x.size(); ++k) {
+    const double* xk = x.data() + k;
+    const double* yk = y.data() + k;
+    double v0 = 0, v1 = 0, w0 = 0, w1 = 0;
+    std::size_t i = 0;
+    for (; i + 1 < nb; i += 2) {
+      v0 += b[i] * xk[-static_cast<std::ptrdiff_t>(i)];
+      v1 += b[i + 1] * xk[-static_cast<std::ptrdiff_t>(i + 1)];
+    }
+    if (i < nb) v0 += b[i] * xk[-static_cast<std::ptrdiff_t>(i)];
+    std::size_t j = 1;
+    for (; j + 1 < na; j += 2) {
+      w0 += a[j] * yk[-static_cast<std::ptrdiff_t>(j)];
+      w1 += a[j + 1] * yk[-static_cast<std::ptrdiff_t>(j + 1)];
+    }
+    if (j < na) w0 += a[j] * yk[-static_cast<std::ptrdiff_t>(j)];
+    y[k] = (v0 + v1) - (w0 + w1);
   }
   return y;
 }
@@ -163,37 +190,43 @@ constexpr double kAfterSwitchRoom = 0.6;
 // less than once in 2000 designs; a larger difference says the two
 // estimates have different limits.
 constexpr double kRefinedAgreement = 3.5;
+// Two slow-pole references whose peak sensitivities differ by less than
+// this are alike: the one of less gain is taken.
+constexpr double kPeakTie = 1e-3;
 
 // The AR whitening polynomial A_u of E_W, each segment taken relative to
 // its mean.
 QPolynomial WhiteningFilter(const PhaseData& data, int order) {
   if (order <= 0) return {1.0};
-  std::vector<Eigen::RowVectorXd> rows;
-  std::vector<double> targets;
+  // The normal equations, accumulated row by row.
+  const Eigen::Index n = order;
+  Eigen::MatrixXd XtX = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd Xtt = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd row(n);
+  double tt = 0;
+  std::size_t rows = 0;
   for (const Signal& u : data.u) {
     if (u.size() <= static_cast<std::size_t>(order) + 2) continue;
     const double mean = std::accumulate(u.begin(), u.end(), 0.0) / static_cast<double>(u.size());
     for (std::size_t k = static_cast<std::size_t>(order); k < u.size(); ++k) {
-      Eigen::RowVectorXd row(order);
       for (int i = 0; i < order; ++i) row(i) = -(u[k - 1 - static_cast<std::size_t>(i)] - mean);
-      rows.push_back(row);
-      targets.push_back(u[k] - mean);
+      const double target = u[k] - mean;
+      XtX.selfadjointView<Eigen::Lower>().rankUpdate(row);
+      Xtt += row * target;
+      tt += target * target;
+      ++rows;
     }
   }
-  if (rows.size() < static_cast<std::size_t>(4 * order))
+  if (rows < static_cast<std::size_t>(4 * order))
     throw std::invalid_argument("too few samples to whiten E_W");
-  Eigen::MatrixXd X(static_cast<Eigen::Index>(rows.size()), order);
-  Eigen::VectorXd t(static_cast<Eigen::Index>(rows.size()));
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    X.row(static_cast<Eigen::Index>(r)) = rows[r];
-    t(static_cast<Eigen::Index>(r)) = targets[r];
-  }
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
-  if (qr.rank() < order || !(t.norm() > 0))
+  XtX = XtX.selfadjointView<Eigen::Lower>();
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(XtX);
+  lu.setThreshold(1e-10);
+  if (lu.rank() < order || !(tt > 0))
     throw std::invalid_argument(
         "E_W does not vary enough in this phase's segments: VRFT needs an excited log "
         "(gmaw-sim --excitation prbs, or the firmware's excitation build)");
-  const Eigen::VectorXd a = qr.solve(t);
+  const Eigen::VectorXd a = lu.solve(Xtt);
   QPolynomial A(static_cast<std::size_t>(order) + 1);
   A[0] = 1.0;
   for (int i = 0; i < order; ++i) A[static_cast<std::size_t>(i) + 1] = a(i);
@@ -274,6 +307,156 @@ double SimulationRms(const PhaseData& data, const VrftAuxiliaryModel& model) {
   return counted > 0 ? std::sqrt(squared / static_cast<double>(counted)) : kInfinity;
 }
 
+// Gauss-Newton stops when a step lowers V by less than this fraction.
+constexpr double kOutputErrorTolerance = 1e-10;
+
+// Output-error refinement of an auxiliary model (prediction-error
+// minimisation with the simulation predictor, as gmaw-ident fits the
+// circuit): minimise
+//
+//   V(a, b) = sum over segments s, samples k  ( y_s(k) - x_s(k) )^2
+//   A(q) x_s = B(q) u_s + c_s,   x_s(o), ..., x_s(o + n - 1) free
+//
+// (o = the E_W delay - 1, so every lag of u lies in the segment), with
+// each segment's initial state and constant c_s eliminated by least
+// squares for the (a, b) at hand (variable projection), by Gauss-Newton
+// with Levenberg damping on the reduced (Schur-complement) normal
+// equations. For current noise independent of E_W it is consistent (white
+// or not), and for white noise it is the maximum-likelihood estimate: the
+// instruments' refined-IV model is its start.
+struct OutputErrorPass {
+  double cost = 0;             // V at the model given
+  Eigen::MatrixXd H;           // reduced Gauss-Newton matrix (2n x 2n)
+  Eigen::VectorXd g;           // reduced gradient J^T r
+  Eigen::MatrixXd S;           // sum over segments of score score^T (score = J_s^T r_s)
+  std::size_t rows = 0;
+};
+
+OutputErrorPass OutputErrorEvaluate(const PhaseData& data, const VrftAuxiliaryModel& model,
+                                    bool with_derivatives) {
+  const std::size_t n = static_cast<std::size_t>(model.order);
+  const std::size_t K = static_cast<std::size_t>(model.delay_samples);
+  const std::size_t o = K - 1;
+  const std::size_t G = 2 * n, Lc = n + 1;
+  OutputErrorPass out;
+  out.H = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(G), static_cast<Eigen::Index>(G));
+  out.g = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(G));
+  out.S = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(G), static_cast<Eigen::Index>(G));
+  const auto& a = model.a;
+  const auto& b = model.b;
+  for (std::size_t s = 0; s < data.y.size(); ++s) {
+    const Signal& y = data.y[s];
+    const Signal& u = data.u[s];
+    if (y.size() <= o + 2 * n + 2) continue;
+    const std::size_t N = y.size() - o;  // rows k = o .. size - 1
+    // The local columns: each initial value's free response and the
+    // constant's response, and the forced response from zero state.
+    Eigen::MatrixXd Jl = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(N), static_cast<Eigen::Index>(Lc));
+    Eigen::VectorXd forced = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(N));
+    for (std::size_t r = 0; r < N; ++r) {
+      const std::size_t k = r + o;
+      const Eigen::Index R = static_cast<Eigen::Index>(r);
+      if (r < n) {
+        Jl(R, static_cast<Eigen::Index>(r)) = 1.0;
+        continue;
+      }
+      double f = 0;
+      for (std::size_t j = K; j < K + n; ++j) f += b[j] * u[k - j];
+      for (std::size_t i = 1; i <= n; ++i) {
+        const Eigen::Index Ri = static_cast<Eigen::Index>(r - i);
+        f -= a[i] * forced(Ri);
+        for (std::size_t m = 0; m < Lc; ++m)
+          Jl(R, static_cast<Eigen::Index>(m)) -= a[i] * Jl(Ri, static_cast<Eigen::Index>(m));
+      }
+      Jl(R, static_cast<Eigen::Index>(n)) += 1.0;
+      forced(R) = f;
+    }
+    Eigen::VectorXd target(static_cast<Eigen::Index>(N));
+    for (std::size_t r = 0; r < N; ++r) target(static_cast<Eigen::Index>(r)) = y[r + o] - forced(static_cast<Eigen::Index>(r));
+    const Eigen::MatrixXd Hll = Jl.transpose() * Jl;
+    const Eigen::LDLT<Eigen::MatrixXd> ll(Hll);
+    const Eigen::VectorXd local = ll.solve(Jl.transpose() * target);
+    const Eigen::VectorXd residual = target - Jl * local;
+    out.cost += residual.squaredNorm();
+    out.rows += N;
+    if (!with_derivatives) continue;
+    const Eigen::VectorXd x = forced + Jl * local;
+    // The global sensitivities dx/da_i = -x(k - i) / A, dx/db_j = u(k - j) / A
+    // (zero over the initial values).
+    Eigen::MatrixXd Jg = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(N), static_cast<Eigen::Index>(G));
+    for (std::size_t r = n; r < N; ++r) {
+      const std::size_t k = r + o;
+      const Eigen::Index R = static_cast<Eigen::Index>(r);
+      for (std::size_t i = 1; i <= n; ++i) Jg(R, static_cast<Eigen::Index>(i - 1)) = -x(static_cast<Eigen::Index>(r - i));
+      for (std::size_t j = 0; j < n; ++j) Jg(R, static_cast<Eigen::Index>(n + j)) = u[k - K - j];
+      for (std::size_t i = 1; i <= n; ++i)
+        Jg.row(R) -= a[i] * Jg.row(static_cast<Eigen::Index>(r - i));
+    }
+    const Eigen::MatrixXd Hgl = Jg.transpose() * Jl;
+    out.H += Jg.transpose() * Jg - Hgl * ll.solve(Hgl.transpose());
+    // The residual is orthogonal to Jl already: the reduced score is J_g^T r.
+    const Eigen::VectorXd score = Jg.transpose() * residual;
+    out.g += score;
+    out.S += score * score.transpose();
+  }
+  return out;
+}
+
+// The output-error model from `start` (OutputErrorEvaluate), or `start`
+// itself when no step lowers V; its poles kept within
+// kAuxiliaryPoleRadiusMax and off the negative real axis.
+VrftAuxiliaryModel RefineOutputError(const PhaseData& data, const VrftAuxiliaryModel& start,
+                                     int iterations) {
+  // A stable model: the refined IV's may lie a little outside the unit
+  // circle, where an output-error fit would model each segment's own
+  // drift (a necking bridge, an arc that lengthens) as a growing mode.
+  VrftAuxiliaryModel model = start;
+  model.a = Stabilised(model.a, kAuxiliaryStabilisedRadius);
+  const std::size_t n = static_cast<std::size_t>(model.order);
+  const std::size_t K = static_cast<std::size_t>(model.delay_samples);
+  OutputErrorPass pass = OutputErrorEvaluate(data, model, true);
+  if (pass.rows == 0) return start;
+  double lambda = 1e-4;
+  for (int it = 0; it < iterations && lambda < 1e8;) {
+    Eigen::MatrixXd H = pass.H;
+    H.diagonal() *= 1.0 + lambda;
+    const Eigen::VectorXd step = H.ldlt().solve(pass.g);
+    if (!step.allFinite()) break;
+    VrftAuxiliaryModel trial = model;
+    for (std::size_t i = 0; i < n; ++i) {
+      trial.a[i + 1] += step(static_cast<Eigen::Index>(i));
+      trial.b[K + i] += step(static_cast<Eigen::Index>(n + i));
+    }
+    if (PoleRadius(trial.a) > kAuxiliaryStabilisedRadius || HasNegativePole(trial.a)) {
+      lambda *= 10;
+      continue;
+    }
+    const double cost = OutputErrorEvaluate(data, trial, false).cost;
+    if (!(cost < pass.cost)) {
+      lambda *= 10;
+      continue;
+    }
+    const double decrease = (pass.cost - cost) / pass.cost;
+    model = trial;
+    pass = OutputErrorEvaluate(data, model, true);
+    lambda = std::max(lambda / 10, 1e-9);
+    ++it;
+    if (decrease < kOutputErrorTolerance) break;
+  }
+  model.simulation_rms_A = SimulationRms(data, model);
+  return model;
+}
+
+// The covariance of (a_1 .. a_n, b_k .. b_k+n-1): the sandwich
+// H^-1 S H^-1 of the reduced Gauss-Newton matrix H and the segments'
+// scores S (the noise correlated within a segment, independent between
+// them), at the model given.
+Eigen::MatrixXd OutputErrorCovariance(const PhaseData& data, const VrftAuxiliaryModel& model) {
+  const OutputErrorPass pass = OutputErrorEvaluate(data, model, true);
+  const Eigen::MatrixXd H_inv = pass.H.inverse();
+  return H_inv * pass.S * H_inv;
+}
+
 // Refined instrumental variables for the ARX model A(q) i = B(q) E_W + c
 // of order n (delay one sample), in levels with a constant per segment
 // (the arc's E_ac, the short circuit's operating point) eliminated by
@@ -323,7 +506,8 @@ std::optional<VrftAuxiliaryModel> FitAuxiliaryModel(const PhaseData& data, int n
             z(static_cast<Eigen::Index>(N + i - 1)) = u[k - K - i + 1];
           }
         }
-        S_zphi.noalias() += z * phi.transpose();
+        for (Eigen::Index c = 0; c < PP; ++c)
+          for (Eigen::Index r = 0; r < PP; ++r) S_zphi(r, c) += z(r) * phi(c);
         S_zt += z * y[k];
         S_z += z;
         S_phi += phi;
@@ -378,6 +562,8 @@ VrftAuxiliaryModel AuxiliaryModel(const PhaseData& data, const VrftOptions& opti
     for (int n = 1; n <= options.max_auxiliary_order; ++n) {
       auto model = FitAuxiliaryModel(data, n, delay, options.auxiliary_iterations);
       if (!model) continue;
+      if (options.auxiliary_output_error_iterations > 0)
+        model = RefineOutputError(data, *model, options.auxiliary_output_error_iterations);
       const double gain =
           best && model->delay_samples > best->delay_samples ? kAuxiliaryDelayGain : 0.99;
       if (!best || model->simulation_rms_A < gain * best->simulation_rms_A) best = std::move(model);
@@ -387,6 +573,7 @@ VrftAuxiliaryModel AuxiliaryModel(const PhaseData& data, const VrftOptions& opti
     throw std::invalid_argument(
         "no stable auxiliary model of E_W -> current fits this phase's segments (for the "
         "instruments): the segments are too short or E_W is not excited");
+  best->covariance = OutputErrorCovariance(data, *best);
   return *best;
 }
 
@@ -414,7 +601,7 @@ QPolynomial DivideByDifference(const QPolynomial& p) {
 // their instruments and t, from rest.
 struct ReferenceSignals {
   std::vector<Signal> fP, fI, zP, zI, ft;
-  QPolynomial numerator_D, denominator_D2;
+  QPolynomial numerator_P, numerator_I, numerator_D, denominator_D2;
   int transient_base = 0;  // the filters' numerator length
   double radius = 0;       // the reference's slowest pole
 };
@@ -430,6 +617,8 @@ ReferenceSignals FilterForReference(const PhaseData& data, const std::vector<Sig
   const QPolynomial common_num = Multiply(A_u, Delay(d));  // A_u q^d
   const QPolynomial numerator_P = Multiply(common_num, S2);
   const QPolynomial numerator_I = Multiply(common_num, DivideByDifference(S2));
+  r.numerator_P = numerator_P;
+  r.numerator_I = numerator_I;
   r.numerator_D = Multiply(numerator_P, Difference(1));
   r.denominator_D2 = D2;
   const QPolynomial numerator_t =
@@ -503,6 +692,43 @@ Eigen::MatrixXd Covariance(const Regression& reg, const Eigen::MatrixXd& instrum
     begin = end;
   }
   return M * S * M.transpose();
+}
+
+// The output-error estimate's covariance, from the auxiliary model's
+// (delta method): theta_OE is a smooth function of G_aux's parameters g,
+// so Cov(theta) = J Cov(g) J^T with J = d theta / d g by forward
+// differences of a thousandth of each parameter's standard error.
+Eigen::MatrixXd OutputErrorThetaCovariance(const PhaseData& data, const VrftAuxiliaryModel& model,
+                                           const ReferenceSignals& filtered, double a_d,
+                                           double tolerance) {
+  const std::size_t n = static_cast<std::size_t>(model.order);
+  const std::size_t K = static_cast<std::size_t>(model.delay_samples);
+  // Only the simulated current's regressors change with G_aux.
+  const auto theta_of = [&](const VrftAuxiliaryModel& m) {
+    ReferenceSignals f = filtered;
+    std::vector<Signal> x;
+    for (std::size_t s = 0; s < data.u.size(); ++s) {
+      x.push_back(Forced(m, data.u[s]));
+      f.zP[s] = Filter(f.numerator_P, f.denominator_D2, x[s]);
+      f.zI[s] = Filter(f.numerator_I, f.denominator_D2, x[s]);
+    }
+    const Regression reg = BuildRegression(data, x, f, a_d, tolerance);
+    return SolveScaled(reg.Z, reg.Z, reg.t);
+  };
+  const Eigen::VectorXd theta = theta_of(model);
+  const Eigen::Index G = model.covariance.rows();
+  Eigen::MatrixXd J(theta.size(), G);
+  for (Eigen::Index j = 0; j < G; ++j) {
+    VrftAuxiliaryModel shifted = model;
+    const double sd = std::sqrt(std::max(model.covariance(j, j), 0.0));
+    const std::size_t i = static_cast<std::size_t>(j) % n;
+    double& parameter =
+        static_cast<std::size_t>(j) < n ? shifted.a[i + 1] : shifted.b[K + i];
+    const double h = sd > 0 ? 1e-3 * sd : 1e-8 * std::max(std::abs(parameter), 1.0);
+    parameter += h;
+    J.col(j) = (theta_of(shifted) - theta) / h;
+  }
+  return J * model.covariance * J.transpose();
 }
 
 // The rows sum_m g[m] s[k - m] for k = first .. s.size() - 1 (an FIR
@@ -721,7 +947,15 @@ Prediction Predict(const TransferFunction& closed_loop, const TransferFunction& 
 }  // namespace
 
 const char* VrftEstimatorName(VrftEstimator estimator) {
-  return estimator == VrftEstimator::kLeastSquares ? "least-squares" : "instrumental-variables";
+  switch (estimator) {
+    case VrftEstimator::kOutputError:
+      return "output-error";
+    case VrftEstimator::kInstrumentalVariables:
+      return "instrumental-variables";
+    case VrftEstimator::kLeastSquares:
+      return "least-squares";
+  }
+  return "?";
 }
 
 void VrftOptions::Validate() const {
@@ -788,6 +1022,25 @@ std::pair<std::size_t, std::size_t> ReferenceSettling(const VrftReference& r, do
   return {SettledFrom(step, 1.0, band), SettledFrom(disturbance, 0.0, band * peak)};
 }
 
+// The peak over frequency of |1 - T_d| = |sensitivity / denominator| at
+// q = e^(-j w): the peak sensitivity Ms of the loop T_d is the closed loop
+// of (the ideal controller's loop).
+double ReferencePeakSensitivity(const VrftReference& r) {
+  constexpr int kFrequencies = 256;
+  double peak = 0;
+  for (int k = 0; k <= kFrequencies; ++k) {
+    const std::complex<double> q = std::polar(1.0, -M_PI * k / kFrequencies);
+    std::complex<double> num = 0, den = 0, power = 1;
+    for (std::size_t i = 0; i < std::max(r.sensitivity.size(), r.denominator.size()); ++i) {
+      if (i < r.sensitivity.size()) num += r.sensitivity[i] * power;
+      if (i < r.denominator.size()) den += r.denominator[i] * power;
+      power *= q;
+    }
+    peak = std::max(peak, std::abs(num / den));
+  }
+  return peak;
+}
+
 }  // namespace
 
 TransferFunction VrftReference::InZ(double T) const { return gmaw::InZ(numerator, denominator, T); }
@@ -825,6 +1078,7 @@ std::optional<VrftReference> VrftSlowPoleReferenceFor(double p, double settling_
   const int target = static_cast<int>(std::floor(settling_time_s / T + 1e-9));
   const int horizon = std::max(4 * target, target + 200);
   std::optional<VrftReference> best;
+  double best_peak = kInfinity;
   std::size_t best_worst = std::numeric_limits<std::size_t>::max();
   std::optional<VrftReference> fastest;
   constexpr int kZeros = 40, kGains = 160;
@@ -833,9 +1087,6 @@ std::optional<VrftReference> VrftSlowPoleReferenceFor(double p, double settling_
     const double zero = p * iz / (kZeros + 1.0);
     for (int ig = 0; ig <= kGains; ++ig) {
       const double n0 = std::pow(10.0, -4.0 + 4.3 * ig / kGains);
-      // A larger n0 than the least found so far cannot be taken (and the
-      // fastest is only wanted when none settles).
-      if (best && n0 >= best->n0) break;
       VrftReference r = VrftSlowPoleReference(p, n0, zero, d);
       if (!(PoleRadius(r.denominator) <= max_pole_radius)) continue;
       const auto [step, disturbance] = ReferenceSettling(r, band, horizon);
@@ -844,7 +1095,15 @@ std::optional<VrftReference> VrftSlowPoleReferenceFor(double p, double settling_
         best_worst = worst;
         fastest = r;
       }
-      if (worst <= static_cast<std::size_t>(target) && (!best || n0 < best->n0)) best = r;
+      if (worst > static_cast<std::size_t>(target)) continue;
+      // Of those that settle in time, the least peak sensitivity: the
+      // most room for what the data do not show (a converter or sensor
+      // lag), and then the least gain.
+      const double peak = ReferencePeakSensitivity(r);
+      if (!best || peak < best_peak - kPeakTie || (peak < best_peak + kPeakTie && n0 < best->n0)) {
+        best = r;
+        best_peak = std::min(best_peak, peak);
+      }
     }
   }
   if (!fastest) return std::nullopt;
@@ -1047,7 +1306,7 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
     VrftReference reference;
     double a_d = 0;
     Regression reg;
-    Eigen::VectorXd theta_iv, theta_ls;
+    Eigen::VectorXd theta_oe, theta_iv, theta_ls;
     PidGains gains;
     Prediction prediction;
     DisturbanceResponse disturbance;
@@ -1075,12 +1334,15 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
       try {
         c.theta_ls = SolveScaled(c.reg.Phi, c.reg.Phi, c.reg.t);
         c.theta_iv = SolveScaled(c.reg.Z, c.reg.Phi, c.reg.t);
+        c.theta_oe = SolveScaled(c.reg.Z, c.reg.Z, c.reg.t);
       } catch (const std::invalid_argument&) {
         last_problem = "the regressors are singular";
         continue;
       }
-      Eigen::VectorXd& theta =
-          options.estimator == VrftEstimator::kLeastSquares ? c.theta_ls : c.theta_iv;
+      Eigen::VectorXd& theta = options.estimator == VrftEstimator::kLeastSquares ? c.theta_ls
+                               : options.estimator == VrftEstimator::kInstrumentalVariables
+                                   ? c.theta_iv
+                                   : c.theta_oe;
       // b_i that the data leave undetermined can come out <= 0 (the short
       // circuit's ideal Ti, some 5 ms, is longer than its phases): it is
       // then fixed at Ti = the median phase, the integral acting over one
@@ -1089,17 +1351,19 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
         const double b_i = theta(0) * T / median_phase_s;
         const Eigen::MatrixXd& instruments =
             options.estimator == VrftEstimator::kLeastSquares ? c.reg.Phi : c.reg.Z;
+        const Eigen::MatrixXd& regressors =
+            options.estimator == VrftEstimator::kOutputError ? c.reg.Z : c.reg.Phi;
         std::vector<Eigen::Index> free = {0};
         if (theta.size() > 2) free.push_back(2);
         Eigen::MatrixXd Phi_free(c.reg.Phi.rows(), static_cast<Eigen::Index>(free.size()));
         Eigen::MatrixXd Z_free(c.reg.Phi.rows(), static_cast<Eigen::Index>(free.size()));
         for (std::size_t j = 0; j < free.size(); ++j) {
-          Phi_free.col(static_cast<Eigen::Index>(j)) = c.reg.Phi.col(free[j]);
+          Phi_free.col(static_cast<Eigen::Index>(j)) = regressors.col(free[j]);
           Z_free.col(static_cast<Eigen::Index>(j)) = instruments.col(free[j]);
         }
         try {
           const Eigen::VectorXd reduced =
-              SolveScaled(Z_free, Phi_free, c.reg.t - b_i * c.reg.Phi.col(1));
+              SolveScaled(Z_free, Phi_free, c.reg.t - b_i * regressors.col(1));
           theta(0) = reduced(0);
           theta(1) = theta(0) > 0 ? theta(0) * T / median_phase_s : b_i;
           if (theta.size() > 2) theta(2) = reduced(1);
@@ -1149,9 +1413,17 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
     return step && disturbance ? 0 : step ? 1 : 2;
   };
   bool any_slow_pole = false;
+  std::vector<VrftReference> tried;
   for (std::size_t i = 0; i < tries; ++i) {
     const std::optional<VrftReference> reference = reference_at(i);
     if (!reference) continue;
+    // Two settling targets can give the same reference (the grid's least
+    // gain): it is designed once.
+    if (std::find_if(tried.begin(), tried.end(), [&](const VrftReference& r) {
+          return r.numerator == reference->numerator && r.denominator == reference->denominator;
+        }) != tried.end())
+      continue;
+    tried.push_back(*reference);
     any_slow_pole = any_slow_pole || reference->kind == "slow pole";
     // A slow-pole reference that a faster one may follow is first judged
     // with the PI alone (the derivative poles cost most of the design);
@@ -1193,6 +1465,7 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
   // the refined one's is not.
   result.theta_basic_instrumental = c.theta_iv;
   std::optional<Eigen::MatrixXd> refined_covariance;
+  const bool output_error = options.estimator == VrftEstimator::kOutputError;
   if (options.estimator == VrftEstimator::kInstrumentalVariables &&
       options.instrumental_refinement_iterations > 0) {
     if (c.b_i_fixed) {
@@ -1236,17 +1509,30 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
   result.a_d = c.a_d;
   result.theta_instrumental = c.theta_iv;
   result.theta_least_squares = c.theta_ls;
-  result.theta = options.estimator == VrftEstimator::kLeastSquares ? c.theta_ls : c.theta_iv;
-  result.least_squares_Kp_bias = c.theta_ls(0) / c.theta_iv(0) - 1.0;
+  result.theta_output_error = c.theta_oe;
+  result.theta = options.estimator == VrftEstimator::kLeastSquares ? c.theta_ls
+                 : output_error                                    ? c.theta_oe
+                                                                   : c.theta_iv;
+  // Against the consistent estimate of the estimator asked for (the
+  // output-error one when least squares is).
+  result.least_squares_Kp_bias =
+      c.theta_ls(0) /
+          (options.estimator == VrftEstimator::kInstrumentalVariables ? c.theta_iv : c.theta_oe)(0) -
+      1.0;
   result.gains = c.gains;
   result.gains_valid = true;
   result.segments = c.reg.segments;
   result.rows = static_cast<int>(c.reg.t.size());
   result.transient_rows_per_segment = c.reg.transient_rows;
-  const Eigen::VectorXd residual = c.reg.t - c.reg.Phi * result.theta;
+  const Eigen::VectorXd residual =
+      c.reg.t - (output_error ? c.reg.Z : c.reg.Phi) * result.theta;
   result.vrft_cost = residual.squaredNorm() / static_cast<double>(residual.size());
   if (refined_covariance) {
     result.covariance = *refined_covariance;
+  } else if (output_error) {
+    result.covariance = OutputErrorThetaCovariance(
+        data, result.auxiliary, FilterForReference(data, x, A_u, c.reference, d), c.a_d,
+        options.transient_tolerance);
   } else {
     result.covariance = Covariance(
         c.reg, options.estimator == VrftEstimator::kLeastSquares ? c.reg.Phi : c.reg.Z, residual);

@@ -224,6 +224,7 @@ Json VrftPhaseToJson(const VrftPhaseResult& r) {
   j["transient_rows_per_segment"] = r.transient_rows_per_segment;
   j["a_d"] = r.a_d;
   j["theta"] = Vector(r.theta);
+  j["theta_output_error"] = Vector(r.theta_output_error);
   j["theta_instrumental_variables"] = Vector(r.theta_instrumental);
   if (!r.instrumental_refinement.empty()) {
     // Only when the refinement was asked for: other designs keep their bytes.

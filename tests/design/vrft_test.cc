@@ -68,6 +68,9 @@ TEST(VrftConsistency, NoiseFreeArcDataGiveTheIdealPiToOnePartInAMillion) {
   // minimum is exact, up to the filters' transient left in the rows (below
   // 1e-10 of its start) and the float32 log.
   constexpr double kExact = 1e-6;
+  EXPECT_EQ(r.estimator, VrftEstimator::kOutputError);
+  EXPECT_NEAR(r.theta(0) / ideal(0), 1.0, kExact) << r.message;
+  EXPECT_NEAR(r.theta(1) / ideal(1), 1.0, kExact) << r.message;
   EXPECT_NEAR(r.theta_instrumental(0) / ideal(0), 1.0, kExact) << r.message;
   EXPECT_NEAR(r.theta_instrumental(1) / ideal(1), 1.0, kExact) << r.message;
   EXPECT_NEAR(r.theta_least_squares(0) / ideal(0), 1.0, kExact);
@@ -75,6 +78,7 @@ TEST(VrftConsistency, NoiseFreeArcDataGiveTheIdealPiToOnePartInAMillion) {
   // The refined (optimal) instrumental variables hold the same equation
   // without a filter transient: exact as well, and taken (they agree with
   // the basic estimate).
+  options.estimator = VrftEstimator::kInstrumentalVariables;
   options.instrumental_refinement_iterations = 3;
   const VrftPhaseResult refined = DesignPhaseVrft(Phase::kArc, segments.arc, spec, options);
   EXPECT_EQ(refined.instrumental_refinement, "refined") << refined.message;
@@ -94,36 +98,51 @@ constexpr int kNoisySeeds = 2;
 constexpr int kNoisySeeds = 6;
 #endif
 
-// With 3 A of current noise (the regressor's signal-to-noise ratio some
-// -10 dB in the arc) the instrumental-variables Kp stays near the ideal
-// one and least squares shrinks it by orders of magnitude (errors in
-// variables). The tolerance is what one 2 s log gives: Kp's standard
-// error is about 2 % (the sandwich of vrft.h), so a seed lies within 3
-// standard errors and the mean of the seeds within 3 %.
-TEST(VrftConsistency, NoisyArcLogsKeepTheInstrumentalKpAndShrinkTheLeastSquaresOne) {
+// The classic consistency test with the noise: 3 A on the
+// current (the regressor's signal-to-noise ratio some -10 dB in the arc),
+// two independent 2 s logs per seed (other PRBS, other phases). The
+// default estimate (output-error: the criterion on the current an
+// output-error model of the logs simulates) lies within the 2 %
+// of the ideal PI on every seed and its mean within its 0.5 %: its
+// standard error is some 0.3 % on these logs (the Cramer-Rao bound of the
+// arc's b, docs/vrft.md), so 2 % is 7 standard errors and the mean's
+// 0.5 % is 4 of the mean's. The instrumental-variables estimate is
+// consistent too, with some ten times the spread: within 3 of its
+// standard errors (about 2 %) on a seed, its mean within 3 %. Least
+// squares shrinks Kp by orders of magnitude (errors in variables).
+TEST(VrftConsistency, NoisyArcLogsGiveTheIdealPiToTwoPercentAndLeastSquaresShrinksIt) {
   const CircuitModel model = testing::PaperModel();
   const ControlSpec spec = testing::PaperSpec();
-  constexpr double kSeedTolerance = 0.07;
-  constexpr double kMeanTolerance = 0.03;
-  double sum = 0;
+  constexpr double kSeedTolerance = 0.02;
+  constexpr double kMeanTolerance = 0.005;
+  constexpr double kInstrumentalSeedTolerance = 0.07;
+  constexpr double kInstrumentalMeanTolerance = 0.03;
+  double sum = 0, sum_iv = 0;
   for (int seed = 1; seed <= kNoisySeeds; ++seed) {
-    const ProcessSimulation sim =
-        SimulateProcess(model, PrbsExperiment(static_cast<std::uint64_t>(seed), 3.0));
-    const VrftPhaseSegments segments = SegmentsOf({sim.log}, spec);
+    std::vector<WeldLog> logs;
+    for (int k = 0; k < 2; ++k)
+      logs.push_back(SimulateProcess(model, PrbsExperiment(static_cast<std::uint64_t>(2 * seed - k), 3.0)).log);
+    const VrftPhaseSegments segments = SegmentsOf(logs, spec);
     VrftOptions options;
     options.derivative_poles = {0.0};
     options.reference_kind = "integrator";
     const VrftPhaseResult r = DesignPhaseVrft(Phase::kArc, segments.arc, spec, options);
     const Eigen::Vector2d ideal = IdealArcPi(model, r.reference_b0, spec.sample_time_s());
-    const double ratio = r.theta_instrumental(0) / ideal(0);
+    const double ratio = r.theta(0) / ideal(0);
     EXPECT_NEAR(ratio, 1.0, kSeedTolerance) << "seed " << seed << ": " << r.message;
-    EXPECT_LT(r.Kp_relative_error, 0.05) << "seed " << seed;
+    EXPECT_NEAR(r.theta(1) / ideal(1), 1.0, kSeedTolerance) << "seed " << seed;
+    // Its standard error says what the spread is: some 0.3 %, not 2 %.
+    EXPECT_LT(r.Kp_relative_error, 0.01) << "seed " << seed;
+    const double ratio_iv = r.theta_instrumental(0) / ideal(0);
+    EXPECT_NEAR(ratio_iv, 1.0, kInstrumentalSeedTolerance) << "seed " << seed;
     // The bias least squares shows: Kp 20 to several hundred times too small.
     EXPECT_LT(r.theta_least_squares(0), 0.05 * ideal(0)) << "seed " << seed;
     EXPECT_LT(r.least_squares_Kp_bias, -0.9);
     sum += ratio;
+    sum_iv += ratio_iv;
   }
   EXPECT_NEAR(sum / kNoisySeeds, 1.0, kMeanTolerance);
+  EXPECT_NEAR(sum_iv / kNoisySeeds, 1.0, kInstrumentalMeanTolerance);
 }
 
 // The arc's pole (0.994 at 100 kHz, 1.7 ms) would not die out within the
@@ -148,9 +167,9 @@ TEST(VrftConsistency, NoiseFreeArcDataGiveTheSlowPoleReferencesIdealPi) {
   const double b = (1 - p) / R;
   EXPECT_NEAR(r.reference.slow_pole, p, 1e-6);
   constexpr double kPoleCarried = 2e-3;
-  EXPECT_NEAR(r.theta_instrumental(0) / (r.reference.n0 * r.reference.zero / b), 1.0,
+  EXPECT_NEAR(r.theta(0) / (r.reference.n0 * r.reference.zero / b), 1.0,
               kPoleCarried);
-  EXPECT_NEAR(r.theta_instrumental(1) / (r.reference.n0 * (1 - r.reference.zero) / b), 1.0,
+  EXPECT_NEAR(r.theta(1) / (r.reference.n0 * (1 - r.reference.zero) / b), 1.0,
               kPoleCarried);
   // Its reference keeps the disturbance response within the settling time.
   EXPECT_LE(r.reference.disturbance_settling_time_s, spec.arc.settling_time_s);

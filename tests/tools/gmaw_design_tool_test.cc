@@ -175,7 +175,7 @@ TEST_F(GmawDesignVrftTool, WritesAVrftFileWithoutAModelThatCodegenRefuses) {
   EXPECT_EQ(doc.json().at("schema"), "gmaw-vrft/1");
   EXPECT_EQ(doc.json().at("method"), "vrft");
   EXPECT_GT(doc.json().at("short_circuit").at("gains").at("Kp").get<double>(), 0);
-  EXPECT_EQ(doc.json().at("vrft").at("arc").at("estimator"), "instrumental-variables");
+  EXPECT_EQ(doc.json().at("vrft").at("arc").at("estimator"), "output-error");
   // Nothing verified these gains on a model of the machine.
   EXPECT_EQ(Run("gmaw-codegen", "--design '" + Path("v.json") + "' --firmware '" +
                                     Path("fw") + "'"),
@@ -193,7 +193,7 @@ TEST_F(GmawDesignVrftTool, WithAModelWritesAVerifiedDesignThatSaysMethodVrftWith
   const JsonDocument doc = JsonDocument::Load(Path("d.json"));
   EXPECT_EQ(doc.json().at("schema"), "gmaw-design/1");
   EXPECT_EQ(doc.json().at("method"), "vrft");
-  EXPECT_EQ(doc.json().at("arc").at("method"), "vrft (instrumental-variables)");
+  EXPECT_EQ(doc.json().at("arc").at("method"), "vrft (output-error)");
   EXPECT_TRUE(doc.json().at("vrft").at("model_based").contains("arc"));
   const std::string report = ReadFile(Path("r.html"));
   EXPECT_NE(report.find("Data-driven design (VRFT)"), std::string::npos);

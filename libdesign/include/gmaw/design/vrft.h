@@ -130,12 +130,12 @@ struct VrftSegment {
   std::vector<double> i_A;
 };
 
-enum class VrftEstimator { kInstrumentalVariables, kLeastSquares };
-// "instrumental-variables" / "least-squares".
+enum class VrftEstimator { kOutputError, kInstrumentalVariables, kLeastSquares };
+// "output-error" / "instrumental-variables" / "least-squares".
 const char* VrftEstimatorName(VrftEstimator estimator);
 
 struct VrftOptions {
-  VrftEstimator estimator = VrftEstimator::kInstrumentalVariables;
+  VrftEstimator estimator = VrftEstimator::kOutputError;
   // T_d settles within this fraction of the spec's settling time: the
   // room the achieved loop, which only approximates T_d, may take.
   double reference_settling_fraction = 0.8;
@@ -161,6 +161,9 @@ struct VrftOptions {
   // now and then, and T_d then asks for less than the loop can do.
   int max_auxiliary_delay = 1;
   int auxiliary_iterations = 3;   // refined IV passes
+  // Gauss-Newton iterations of the auxiliary model's output-error fit
+  // from the refined-IV model (0: the refined-IV model as it is).
+  int auxiliary_output_error_iterations = 20;
   // Passes of the optimal (refined) instrumental variables (docs/vrft.md)
   // from the basic estimate; 0, the default: the basic estimate. On the
   // paper's arc with 3 A of noise the refinement lowers b_i's spread and
@@ -187,6 +190,8 @@ struct VrftAuxiliaryModel {
   std::vector<double> a;  // A = 1 + a_1 q + ... (a[0] = 1)
   std::vector<double> b;  // B = b_k q^k + ... (b[0..k-1] = 0, k = delay_samples)
   double simulation_rms_A = 0;  // simulation error over the rows it was judged on
+  // Of (a_1 .. a_n, b_k .. b_k+n-1), the output-error fit's sandwich.
+  Eigen::MatrixXd covariance;
   TransferFunction InZ(double sample_time_s) const;
 };
 
@@ -201,12 +206,14 @@ struct VrftPhaseResult {
   int segments = 0;
   int rows = 0;                            // rows used, all segments
   int transient_rows_per_segment = 0;      // n_tr
-  VrftEstimator estimator = VrftEstimator::kInstrumentalVariables;
+  VrftEstimator estimator = VrftEstimator::kOutputError;
   double a_d = 0;
   Eigen::VectorXd theta;         // (Kp, b_i[, b_d]) of the estimator used
   Eigen::MatrixXd covariance;    // of theta
   Eigen::VectorXd theta_least_squares;
   Eigen::VectorXd theta_instrumental;
+  // The VRFT criterion on the auxiliary model's simulated current.
+  Eigen::VectorXd theta_output_error;
   // The basic instrumental-variables estimate (instruments x = G_aux E_W
   // through the VRFT filters), the refinement's start.
   Eigen::VectorXd theta_basic_instrumental;
