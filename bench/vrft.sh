@@ -16,7 +16,9 @@
 #    p = exp(-R T / L), R = R_L + R_arc. The slow-pole reference carries the
 #    data's own estimate of p, so its ideal moves with it: the figure is
 #    the spread and the mean of Kp / Kp*. Targets (the issue's): each within
-#    2 %, the mean within 0.5 %.
+#    2 %, the mean within 0.5 %. Beside it the Cramer-Rao bound of Kp's
+#    relative spread on seed 1's two logs (bench/vrft_crb.py): the least
+#    any unbiased estimator can reach on such data.
 # 2. Speed: gmaw-design --from-logs on one 2 s log, both phases, no model,
 #    5 runs, wall time by bash's time: min and median against "under
 #    0.5 s".
@@ -56,6 +58,9 @@ for ((s = first; s < first + seeds; ++s)); do
   rm -f "$a" "$b"
 done
 /usr/bin/python3 "$root/bench/vrft.py" "$model" "$work" "$seeds" "$first"
+# The least spread any unbiased estimator can have on such logs (seed 1's
+# two): bench/vrft_crb.py.
+/usr/bin/python3 "$root/bench/vrft_crb.py" "$model" "$spec" "$(log 1 2)" "$(log 2 2)"
 
 echo "== 2. speed: both phases from one 2 s, 100 kHz log, no model (5 runs)"
 one=$(log 101 2)
@@ -73,7 +78,19 @@ echo "== 3. with the model: the VRFT gains verified, the model-based design besi
 a=$(log 1 2)
 b=$(log 2 2)
 "$design" --from-logs "$a" "$b" --spec "$spec" --model "$model" -o "$work/d.json" \
-  --allow-miss | grep -E "^(short circuit|arc)|switched closed loop" | cut -c1-220
+  --allow-miss --report "$work/r.html" | grep -E "^(short circuit|arc)|switched closed loop" |
+  cut -c1-220
+# The report's side-by-side table: both designs on the model, the response
+# to a 1 V step of E_W among its columns.
+echo "the report's VRFT and model-based gains on the model:"
+/usr/bin/python3 - "$work/r.html" <<'PY'
+import html, re, sys
+for row in re.findall(r"<tr>(.*?)</tr>", open(sys.argv[1]).read(), re.S):
+    cells = [html.unescape(re.sub("<[^>]+>", "", c)).strip()
+             for c in re.findall(r"<t[dh][^>]*>(.*?)</t[dh]>", row, re.S)]
+    if len(cells) == 10 and cells[1] in ("design", "VRFT", "model-based"):
+        print("  " + " | ".join(cells))
+PY
 /usr/bin/python3 - "$work/d.json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))

@@ -571,8 +571,12 @@ VrftAuxiliaryModel AuxiliaryModel(const PhaseData& data, const VrftOptions& opti
   }
   if (!best)
     throw std::invalid_argument(
-        "no stable auxiliary model of E_W -> current fits this phase's segments (for the "
-        "instruments): the segments are too short or E_W is not excited");
+        "no stable auxiliary model of E_W -> current fits this phase's segments: every fit of "
+        "orders 1 to " + std::to_string(options.max_auxiliary_order) + " with E_W delayed by 1 to " +
+        std::to_string(options.max_auxiliary_delay) +
+        " samples had a pole outside radius 1.02 or near z = -1, or the segments were too short "
+        "(a source or sensor lag beyond the delays allowed: try a longer --vrft-max-delay; or "
+        "E_W is not excited)");
   best->covariance = OutputErrorCovariance(data, *best);
   return *best;
 }

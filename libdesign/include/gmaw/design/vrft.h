@@ -48,19 +48,32 @@
 // to decay to transient_tolerance.
 //
 // Noise: the current's noise enters phi, not t (open loop: E_W is set by
-// the source), so least squares shrinks theta (errors in variables). The
-// default estimator is instrumental variables with instruments built from
-// the input alone: zeta = phi computed on x = G_aux E_W, the forced
-// response of an auxiliary ARX model of the phase (orders 1 to 3, found
-// by refined instrumental variables in levels with a constant per
-// segment, the order of least simulation error), so that E[zeta noise] = 0 and the estimate
+// the source), so least squares on the logged current shrinks theta
+// (errors in variables). The default estimator (kOutputError) takes the
+// noise out first: an auxiliary model G_aux(q) = B(q) / A(q) of the phase
+// (orders 1 to 3) is fitted by output error,
 //
-//   theta_IV = ( Z^T Phi )^-1 Z^T t
+//   min over (a, b)  sum over segments s, samples ( i_s - x_s )^2,
+//   A(q) x_s = B(q) u_s + c_s,  x_s's initial state and c_s free per segment
 //
-// is consistent for any current noise independent of E_W; its covariance
-// is the sandwich with the scores summed per segment (noise correlated
-// within a segment, independent between them). Least squares is computed
-// beside it and its bias reported.
+// (Gauss-Newton with the segments' states and constants projected out,
+// started from a refined-instrumental-variables ARX fit), and the
+// criterion is minimised with phi built from x = G_aux E_W instead of i:
+//
+//   theta_OE = argmin sum ( t_k - theta^T phi_k(x) )^2
+//
+// consistent for any current noise independent of E_W, and as efficient
+// as G_aux (for white noise the maximum-likelihood fit: on the paper's arc
+// it reaches the Cramer-Rao bound, docs/vrft.md). Its covariance is
+// G_aux's output-error sandwich carried to theta (delta method). Beside
+// it: instrumental variables (kInstrumentalVariables) with instruments
+// zeta = phi computed on x, E[zeta noise] = 0,
+//
+//   theta_IV = ( Z^T Phi )^-1 Z^T t,
+//
+// consistent too, with about ten times the variance, its covariance the
+// sandwich with the scores summed per segment; and least squares with its
+// bias.
 //
 // Verification from the data alone: the auxiliary model closes the loop,
 // T(theta) = q^d C G_aux / (1 + q^d C G_aux): the predicted
