@@ -40,6 +40,7 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
+find_package(Threads REQUIRED)
 # Debian ships NLopt configs for the C and the C++ library under one name;
 # the C++ one (nlopt.hpp) is wanted.
 find_package(NLopt REQUIRED HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "gmaw/design/loop_analysis.h"
 #include "gmaw/design/pid_transfer_function.h"
 #include "gmaw/design/time_response.h"
 
@@ -153,6 +154,7 @@ Eigen::VectorXd SolveScaled(const Eigen::MatrixXd& instruments, const Eigen::Mat
 struct PhaseData {
   std::vector<Signal> u;   // E_W relative to the segment's first sample
   std::vector<Signal> y;   // the current relative to its first sample
+  std::vector<double> u0, y0;  // those first samples
 };
 
 // The auxiliary model's poles may lie this far out (see FitAuxiliaryModel).
@@ -176,11 +178,12 @@ bool HasNegativePole(const std::vector<double>& a) {
 constexpr double kAuxiliaryDelayGain = 0.95;
 // Between passes, the model's poles are kept within this radius.
 constexpr double kAuxiliaryStabilisedRadius = 0.9999;
-// The predicted step of a slow-pole reference's loop must settle within
-// this fraction of the spec's time, the rest being the room the response
-// after a phase change takes: on the paper's arc the switched loop
-// settled after a switch in 1.65 to 1.7 times its step's settling time
-// (260 us and 430 us; 330 us and 560 us).
+// Without the data's onset (VrftOptions::onset), the predicted step of a
+// slow-pole reference's loop must settle within this fraction of the
+// spec's time, the rest being the room the response after a phase change
+// takes: on the paper's arc the switched loop settled after a switch in
+// 1.65 to 1.7 times its step's settling time for a zero far from the
+// pole (260 us and 430 us; 330 us and 560 us), 1.2 times for one near it.
 constexpr double kAfterSwitchRoom = 0.6;
 // The refined instrumental-variables estimate is taken when no gain
 // differs from the basic estimate by more than this many of the basic
@@ -307,8 +310,11 @@ double SimulationRms(const PhaseData& data, const VrftAuxiliaryModel& model) {
   return counted > 0 ? std::sqrt(squared / static_cast<double>(counted)) : kInfinity;
 }
 
-// Gauss-Newton stops when a step lowers V by less than this fraction.
-constexpr double kOutputErrorTolerance = 1e-10;
+// Gauss-Newton stops when a step lowers V by less than this fraction. One
+// standard error away from the minimum V is some 1 / rows higher (4e-6 on
+// a 2 s log's arc): 1e-8 leaves each parameter within some 0.05 of its
+// standard error.
+constexpr double kOutputErrorTolerance = 1e-8;
 
 // Output-error refinement of an auxiliary model (prediction-error
 // minimisation with the simulation predictor, as gmaw-ident fits the
@@ -330,6 +336,9 @@ struct OutputErrorPass {
   Eigen::VectorXd g;           // reduced gradient J^T r
   Eigen::MatrixXd S;           // sum over segments of score score^T (score = J_s^T r_s)
   std::size_t rows = 0;
+  // Each fitted segment's index and constant c_s (in its relative levels).
+  std::vector<std::size_t> segments;
+  std::vector<double> constants;
 };
 
 OutputErrorPass OutputErrorEvaluate(const PhaseData& data, const VrftAuxiliaryModel& model,
@@ -379,6 +388,8 @@ OutputErrorPass OutputErrorEvaluate(const PhaseData& data, const VrftAuxiliaryMo
     const Eigen::VectorXd residual = target - Jl * local;
     out.cost += residual.squaredNorm();
     out.rows += N;
+    out.segments.push_back(s);
+    out.constants.push_back(local(static_cast<Eigen::Index>(n)));
     if (!with_derivatives) continue;
     const Eigen::VectorXd x = forced + Jl * local;
     // The global sensitivities dx/da_i = -x(k - i) / A, dx/db_j = u(k - j) / A
@@ -542,9 +553,16 @@ std::optional<VrftAuxiliaryModel> FitAuxiliaryModel(const PhaseData& data, int n
     // outside does not.
     // Every pass's model is a candidate: the refinement can also drift
     // away on short, noisy segments (a near-integrating short circuit).
-    if (PoleRadius(model.a) < kAuxiliaryPoleRadiusMax && !HasNegativePole(model.a)) {
-      model.simulation_rms_A = SimulationRms(data, model);
-      if (!best || model.simulation_rms_A < best->simulation_rms_A) best = model;
+    // One with a pole farther out is taken with its poles brought inside
+    // (Stabilised): a heavy converter or sensor lag behind a short E_W
+    // delay can leave every pass's fit there, and the output-error fit
+    // that follows starts from it.
+    VrftAuxiliaryModel candidate = model;
+    if (!(PoleRadius(candidate.a) < kAuxiliaryPoleRadiusMax))
+      candidate.a = Stabilised(candidate.a, kAuxiliaryStabilisedRadius);
+    if (!HasNegativePole(candidate.a)) {
+      candidate.simulation_rms_A = SimulationRms(data, candidate);
+      if (!best || candidate.simulation_rms_A < best->simulation_rms_A) best = candidate;
     }
     if (pass < iterations) model.a = Stabilised(model.a, kAuxiliaryStabilisedRadius);
   }
@@ -578,6 +596,22 @@ VrftAuxiliaryModel AuxiliaryModel(const PhaseData& data, const VrftOptions& opti
         "(a source or sensor lag beyond the delays allowed: try a longer --vrft-max-delay; or "
         "E_W is not excited)");
   best->covariance = OutputErrorCovariance(data, *best);
+  // The constant in the log's levels: A y = B u + c_s with y = i - i_0 and
+  // u = E_W - u_0 gives c = c_s - B(1) u_0 + A(1) i_0.
+  const OutputErrorPass pass = OutputErrorEvaluate(data, *best, false);
+  const double A1 = std::accumulate(best->a.begin(), best->a.end(), 0.0);
+  const double B1 = std::accumulate(best->b.begin(), best->b.end(), 0.0);
+  std::vector<double> constants;
+  for (std::size_t j = 0; j < pass.segments.size(); ++j) {
+    const std::size_t s = pass.segments[j];
+    if (s < data.u0.size()) constants.push_back(pass.constants[j] - B1 * data.u0[s] + A1 * data.y0[s]);
+  }
+  if (!constants.empty()) {
+    std::nth_element(constants.begin(),
+                     constants.begin() + static_cast<std::ptrdiff_t>(constants.size() / 2),
+                     constants.end());
+    best->constant = constants[constants.size() / 2];
+  }
   return *best;
 }
 
@@ -605,6 +639,9 @@ QPolynomial DivideByDifference(const QPolynomial& p) {
 // their instruments and t, from rest.
 struct ReferenceSignals {
   std::vector<Signal> fP, fI, zP, zI, ft;
+  // numerator_D / D^2 of the current and of x, the derivative's regressor
+  // before its pole 1 / (1 - a_d q) (with_derivative only).
+  std::vector<Signal> fD, zD;
   QPolynomial numerator_P, numerator_I, numerator_D, denominator_D2;
   int transient_base = 0;  // the filters' numerator length
   double radius = 0;       // the reference's slowest pole
@@ -612,7 +649,7 @@ struct ReferenceSignals {
 
 ReferenceSignals FilterForReference(const PhaseData& data, const std::vector<Signal>& x,
                                     const QPolynomial& A_u, const VrftReference& reference,
-                                    int d) {
+                                    int d, bool with_derivative) {
   // phi = A_u q^d S_d^2 beta / D^2 with S_d = 1 - T_d = sensitivity / D,
   // t = A_u T_d S_d = A_u numerator sensitivity / D^2.
   ReferenceSignals r;
@@ -635,15 +672,18 @@ ReferenceSignals FilterForReference(const PhaseData& data, const std::vector<Sig
     r.zP.push_back(Filter(numerator_P, D2, x[s]));
     r.zI.push_back(Filter(numerator_I, D2, x[s]));
     r.ft.push_back(Filter(numerator_t, D2, data.u[s]));
+    if (with_derivative) {
+      r.fD.push_back(Filter(r.numerator_D, D2, data.y[s]));
+      r.zD.push_back(Filter(r.numerator_D, D2, x[s]));
+    }
   }
   return r;
 }
 
-Regression BuildRegression(const PhaseData& data, const std::vector<Signal>& x,
-                           const ReferenceSignals& f, double a_d, double tolerance) {
+Regression BuildRegression(const PhaseData& data, const ReferenceSignals& f, double a_d,
+                           double tolerance) {
   const bool pi = a_d == 0.0;
   const Eigen::Index p = pi ? 2 : 3;
-  const QPolynomial denominator_D = Multiply(f.denominator_D2, {1.0, -a_d});
   const double rho = std::max(f.radius, a_d);
   const int transient = f.transient_base + DecaySamples(rho, tolerance);
 
@@ -662,8 +702,10 @@ Regression BuildRegression(const PhaseData& data, const std::vector<Signal>& x,
     if (y.size() <= static_cast<std::size_t>(transient) + 2) continue;
     Signal fD, zD;
     if (!pi) {
-      fD = Filter(f.numerator_D, denominator_D, y);
-      zD = Filter(f.numerator_D, denominator_D, x[s]);
+      // numerator_D / (D^2 (1 - a_d q)): the pole a_d after the common
+      // filter (the same product of the two).
+      fD = Filter({1.0}, {1.0, -a_d}, f.fD[s]);
+      zD = Filter({1.0}, {1.0, -a_d}, f.zD[s]);
     }
     for (std::size_t k = static_cast<std::size_t>(transient); k < y.size(); ++k, ++row) {
       reg.Phi(row, 0) = f.fP[s][k];
@@ -715,8 +757,9 @@ Eigen::MatrixXd OutputErrorThetaCovariance(const PhaseData& data, const VrftAuxi
       x.push_back(Forced(m, data.u[s]));
       f.zP[s] = Filter(f.numerator_P, f.denominator_D2, x[s]);
       f.zI[s] = Filter(f.numerator_I, f.denominator_D2, x[s]);
+      if (!f.zD.empty()) f.zD[s] = Filter(f.numerator_D, f.denominator_D2, x[s]);
     }
-    const Regression reg = BuildRegression(data, x, f, a_d, tolerance);
+    const Regression reg = BuildRegression(data, f, a_d, tolerance);
     return SolveScaled(reg.Z, reg.Z, reg.t);
   };
   const Eigen::VectorXd theta = theta_of(model);
@@ -1200,6 +1243,82 @@ DisturbanceResponse StepDisturbanceResponse(const TransferFunction& plant_z, con
   return result;
 }
 
+namespace {
+
+// Each segment relative to its first sample.
+PhaseData PhaseDataOf(const std::vector<VrftSegment>& segments) {
+  PhaseData data;
+  for (const VrftSegment& s : segments) {
+    if (s.e_w_V.size() != s.i_A.size())
+      throw std::invalid_argument("a segment's E_W and current differ in length");
+    if (s.e_w_V.empty()) continue;
+    Signal u(s.e_w_V.size()), y(s.i_A.size());
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      u[k] = s.e_w_V[k] - s.e_w_V[0];
+      y[k] = s.i_A[k] - s.i_A[0];
+    }
+    data.u.push_back(std::move(u));
+    data.y.push_back(std::move(y));
+    data.u0.push_back(s.e_w_V[0]);
+    data.y0.push_back(s.i_A[0]);
+  }
+  return data;
+}
+
+}  // namespace
+
+VrftAuxiliaryModel FitVrftAuxiliaryModel(const std::vector<VrftSegment>& segments,
+                                         const VrftOptions& options) {
+  options.Validate();
+  const PhaseData data = PhaseDataOf(segments);
+  if (data.u.empty()) throw std::invalid_argument("no segment to fit an auxiliary model to");
+  return AuxiliaryModel(data, options);
+}
+
+double VrftEquilibriumEw(const VrftAuxiliaryModel& model, double i_A) {
+  const double A1 = std::accumulate(model.a.begin(), model.a.end(), 0.0);
+  const double B1 = std::accumulate(model.b.begin(), model.b.end(), 0.0);
+  if (!std::isfinite(model.constant) || B1 == 0.0) return std::numeric_limits<double>::quiet_NaN();
+  return (A1 * i_A - model.constant) / B1;
+}
+
+double VrftRampEw(const VrftAuxiliaryModel& model, double i_A, double ramp_A_per_s,
+                  double sample_time_s) {
+  double A1 = 0, dA = 0, B1 = 0, dB = 0;
+  for (std::size_t j = 0; j < model.a.size(); ++j) {
+    A1 += model.a[j];
+    dA += static_cast<double>(j) * model.a[j];
+  }
+  for (std::size_t j = 0; j < model.b.size(); ++j) {
+    B1 += model.b[j];
+    dB += static_cast<double>(j) * model.b[j];
+  }
+  const double r = ramp_A_per_s * sample_time_s;
+  const double s = B1 != 0.0 ? r * A1 / B1 : std::numeric_limits<double>::quiet_NaN();
+  return VrftEquilibriumEw(model, i_A) + (s * dB - r * dA) / B1;
+}
+
+std::optional<PhaseOnset> VrftPhaseOnset(Phase phase, const VrftAuxiliaryModel& short_circuit,
+                                         const VrftAuxiliaryModel& arc, const ControlSpec& spec,
+                                         double short_circuit_s) {
+  PhaseOnset onset;
+  onset.floor_current_A = spec.floor_current_A;
+  double carried = 0;
+  if (phase == Phase::kShortCircuit) {
+    onset.current_A = spec.floor_current_A;
+    carried = VrftEquilibriumEw(arc, onset.current_A);
+    onset.e_w_offset_V = carried - VrftEquilibriumEw(short_circuit, onset.current_A);
+  } else {
+    onset.current_A =
+        spec.floor_current_A + spec.short_circuit.ramp_A_per_s * short_circuit_s;
+    carried = VrftRampEw(short_circuit, onset.current_A, spec.short_circuit.ramp_A_per_s,
+                         spec.sample_time_s());
+    onset.e_w_offset_V = carried - VrftEquilibriumEw(arc, onset.current_A);
+  }
+  if (!std::isfinite(onset.e_w_offset_V) || !std::isfinite(onset.current_A)) return std::nullopt;
+  return onset;
+}
+
 VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& segments,
                                 const ControlSpec& spec, const VrftOptions& options) {
   options.Validate();
@@ -1213,18 +1332,7 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
   result.computation_delay_samples = d;
   result.estimator = options.estimator;
 
-  PhaseData data;
-  for (const VrftSegment& s : segments) {
-    if (s.e_w_V.size() != s.i_A.size())
-      throw std::invalid_argument("a segment's E_W and current differ in length");
-    Signal u(s.e_w_V.size()), y(s.i_A.size());
-    for (std::size_t k = 0; k < u.size(); ++k) {
-      u[k] = s.e_w_V[k] - s.e_w_V[0];
-      y[k] = s.i_A[k] - s.i_A[0];
-    }
-    data.u.push_back(std::move(u));
-    data.y.push_back(std::move(y));
-  }
+  const PhaseData data = PhaseDataOf(segments);
   if (data.u.empty())
     throw std::invalid_argument(std::string("no ") + PhaseName(phase) + " segment in the logs");
   // The median segment's length, in samples.
@@ -1237,7 +1345,7 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
   }();
 
   const QPolynomial A_u = WhiteningFilter(data, options.input_whitening_order);
-  result.auxiliary = AuxiliaryModel(data, options);
+  result.auxiliary = options.auxiliary ? *options.auxiliary : AuxiliaryModel(data, options);
   std::vector<Signal> x;
   for (const Signal& u : data.u) x.push_back(Forced(result.auxiliary, u));
   const TransferFunction g_aux = result.auxiliary.InZ(T);
@@ -1314,7 +1422,17 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
     PidGains gains;
     Prediction prediction;
     DisturbanceResponse disturbance;
+    double after_switch_s = std::numeric_limits<double>::quiet_NaN();
     bool b_i_fixed = false;
+  };
+  // The predicted loop's settling after a phase change (the model-based
+  // path's analysis, AnalyseLoop, with G_aux for the plant).
+  const auto settling_after_switch = [&](const PidGains& gains) {
+    if (!options.onset) return std::numeric_limits<double>::quiet_NaN();
+    LoopAnalysisOptions analysis;
+    analysis.peak_sensitivity_only = true;
+    const PhaseLoop loop{Series(DiscretePidTransferFunction(gains, T), SampleDelay(d, T)), g_aux};
+    return AnalyseLoop(loop, phase_spec, *options.onset, analysis).settling_time_after_switch_s;
   };
   // The median phase's duration (for a b_i the data leave undetermined).
   const double median_phase_s = static_cast<double>(median_segment_samples) * T;
@@ -1323,13 +1441,16 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
   const auto design_for = [&](const VrftReference& reference,
                               const std::vector<double>& derivative_poles) {
     const TransferFunction reference_tf = reference.InZ(T);
-    const ReferenceSignals filtered = FilterForReference(data, x, A_u, reference, d);
+    const bool with_derivative =
+        std::any_of(derivative_poles.begin(), derivative_poles.end(), [](double a) { return a != 0.0; });
+    const ReferenceSignals filtered =
+        FilterForReference(data, x, A_u, reference, d, with_derivative);
     std::optional<Candidate> best;
     for (double a_d : derivative_poles) {
       Candidate c;
       c.reference = reference;
       c.a_d = a_d;
-      c.reg = BuildRegression(data, x, filtered, a_d, options.transient_tolerance);
+      c.reg = BuildRegression(data, filtered, a_d, options.transient_tolerance);
       if (c.reg.t.size() < 10 * c.reg.Phi.cols()) {
         last_problem = "the segments are shorter than the filters' transient (" +
                        std::to_string(c.reg.transient_rows) + " samples)";
@@ -1395,9 +1516,11 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
            c.prediction.model_reference_error < kDerivativeGain * best->prediction.model_reference_error);
       if (better) best = std::move(c);
     }
-    if (best)
+    if (best) {
       best->disturbance =
           StepDisturbanceResponse(g_aux, best->gains, d, phase_spec.settling_band);
+      best->after_switch_s = settling_after_switch(best->gains);
+    }
     return best;
   };
   // Of the references, the first whose predicted loop settles in time
@@ -1408,16 +1531,21 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
   const auto rank = [&](const Candidate& c) {
     if (!c.prediction.stable) return 3;
     const bool step = c.prediction.settling_time_s <= phase_spec.settling_time_s;
-    // The slow-pole references' step must leave room for the response
-    // after a phase change (an offset state, not only a step).
-    const bool room = c.reference.kind != "slow pole" ||
-                      c.prediction.settling_time_s <= kAfterSwitchRoom * phase_spec.settling_time_s;
+    // The response after a phase change (an offset state, not only a
+    // step) must settle in time: predicted from both phases' data when the
+    // onset is known; else the slow-pole references' step must leave room
+    // for it.
+    const bool room =
+        options.onset ? c.after_switch_s <= phase_spec.settling_time_s
+                      : c.reference.kind != "slow pole" ||
+                            c.prediction.settling_time_s <= kAfterSwitchRoom * phase_spec.settling_time_s;
     if (step && !room) return 1;
     const bool disturbance = c.disturbance.settling_time_s <= phase_spec.settling_time_s;
     return step && disturbance ? 0 : step ? 1 : 2;
   };
   bool any_slow_pole = false;
   std::vector<VrftReference> tried;
+  bool best_full = false;  // designed over every derivative pole
   for (std::size_t i = 0; i < tries; ++i) {
     const std::optional<VrftReference> reference = reference_at(i);
     if (!reference) continue;
@@ -1429,24 +1557,32 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
       continue;
     tried.push_back(*reference);
     any_slow_pole = any_slow_pole || reference->kind == "slow pole";
-    // A slow-pole reference that a faster one may follow is first judged
-    // with the PI alone (the derivative poles cost most of the design);
-    // only the one taken is designed over them all.
-    const bool more_follow = reference->kind == "slow pole" && i + 1 < tries;
+    // A reference that another may follow is first judged with the PI
+    // alone (the derivative poles cost most of the design); only the one
+    // taken is designed over them all.
+    const bool more_follow = i + 1 < tries;
     const bool pi_only = options.derivative_poles.size() > 1 && more_follow;
     std::optional<Candidate> c =
         design_for(*reference, pi_only ? std::vector<double>{options.derivative_poles.front()}
                                        : options.derivative_poles);
+    bool full_design = !pi_only;
     if (c && pi_only && rank(*c) == 0) {
       std::optional<Candidate> full = design_for(*reference, options.derivative_poles);
       if (full && rank(*full) == 0) c = std::move(full);
+      full_design = true;
     }
     if (!c) continue;
     if (!best || rank(*c) < rank(*best) ||
         (rank(*c) == 2 && rank(*best) == 2 &&
-         c->prediction.settling_time_s < best->prediction.settling_time_s))
+         c->prediction.settling_time_s < best->prediction.settling_time_s)) {
       best = std::move(c);
+      best_full = full_design;
+    }
     if (rank(*best) == 0) break;
+  }
+  if (best && !best_full) {
+    std::optional<Candidate> full = design_for(best->reference, options.derivative_poles);
+    if (full && rank(*full) <= rank(*best)) best = std::move(full);
   }
   if (want_slow_pole && !any_slow_pole)
     throw std::invalid_argument(std::string(PhaseName(phase)) +
@@ -1505,6 +1641,7 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
           c.prediction = Predict(ClosedLoop(open_loop), c.reference.InZ(T),
                                  phase_spec.settling_band, horizon);
           c.disturbance = StepDisturbanceResponse(g_aux, c.gains, d, phase_spec.settling_band);
+          c.after_switch_s = settling_after_switch(c.gains);
           refined_covariance = refined->covariance;
         }
       }
@@ -1535,7 +1672,7 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
     result.covariance = *refined_covariance;
   } else if (output_error) {
     result.covariance = OutputErrorThetaCovariance(
-        data, result.auxiliary, FilterForReference(data, x, A_u, c.reference, d), c.a_d,
+        data, result.auxiliary, FilterForReference(data, x, A_u, c.reference, d, c.a_d != 0.0), c.a_d,
         options.transient_tolerance);
   } else {
     result.covariance = Covariance(
@@ -1551,6 +1688,7 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
   result.predicted_settling_time_s = c.prediction.settling_time_s;
   result.predicted_disturbance_peak_A = c.disturbance.peak_A;
   result.predicted_disturbance_settling_s = c.disturbance.settling_time_s;
+  result.predicted_settling_after_switch_s = c.after_switch_s;
 
   std::ostringstream m;
   m << PhaseName(phase) << ": VRFT (" << VrftEstimatorName(options.estimator) << ") "
@@ -1560,8 +1698,10 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
     << result.reference.kind
     << (use_slow_pole ? " " + std::to_string(slow_pole) : std::string()) << ") settles in "
     << result.reference_settling_time_s * 1e6 << " us; predicted loop settles in "
-    << result.predicted_settling_time_s * 1e6 << " us, model-reference error "
-    << result.predicted_model_reference_error;
+    << result.predicted_settling_time_s * 1e6 << " us";
+  if (options.onset)
+    m << " (after a phase change: " << result.predicted_settling_after_switch_s * 1e6 << " us)";
+  m << ", model-reference error " << result.predicted_model_reference_error;
   if (c.b_i_fixed)
     m << "; b_i is not determined by these logs (its estimate was not positive): fixed at "
          "Ti = the median phase, "

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -102,9 +104,14 @@ VrftDesign DesignVrft(const VrftPhaseSegments& segments, const ControlSpec& spec
   design.logs = segments.logs;
   std::ostringstream message;
   bool meets = true;
-  for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
-    VrftPhaseResult result;
-    // The spec's "vrft" section, when given, sets the reference model.
+  const auto fail = [&](const std::invalid_argument& e) {
+    std::string logs;
+    for (const auto& l : segments.logs) logs += (logs.empty() ? "" : ", ") + l.path;
+    return InputError(logs + ": VRFT: " + e.what());
+  };
+  // Each phase's options: the spec's "vrft" section, when given, sets the
+  // reference model.
+  const auto options_for = [&](Phase phase) {
     VrftOptions phase_options = options;
     if (spec.vrft) {
       phase_options.reference_kind = spec.vrft->reference;
@@ -114,13 +121,76 @@ VrftDesign DesignVrft(const VrftPhaseSegments& segments, const ControlSpec& spec
           phase == Phase::kShortCircuit ? spec.vrft->short_circuit_b0 : spec.vrft->arc_b0;
       if (std::isfinite(b0)) phase_options.reference_b0 = b0;
     }
+    return phase_options;
+  };
+  // Both phases' auxiliary models first: a phase change is judged with the
+  // other phase's (VrftPhaseOnset).
+  // The two phases' fits and designs are independent: each runs on its
+  // own thread (the short circuit's on a second one), the results taken
+  // in the same order whatever finishes first.
+  VrftOptions phase_options[2] = {options_for(Phase::kShortCircuit), options_for(Phase::kArc)};
+  const auto fit = [&](Phase phase) {
+    const VrftOptions& o = phase_options[phase == Phase::kArc];
+    if (segments.phase(phase).empty())
+      throw std::invalid_argument(std::string("no ") + PhaseName(phase) + " segment in the logs");
     try {
-      result = DesignPhaseVrft(phase, segments.phase(phase), spec, phase_options);
+      return FitVrftAuxiliaryModel(segments.phase(phase), o);
     } catch (const std::invalid_argument& e) {
-      std::string logs;
-      for (const auto& l : segments.logs) logs += (logs.empty() ? "" : ", ") + l.path;
-      throw InputError(logs + ": VRFT: " + e.what());
+      throw std::invalid_argument(std::string(PhaseName(phase)) + ": " + e.what());
     }
+  };
+  try {
+    std::future<VrftAuxiliaryModel> short_circuit =
+        std::async(std::launch::async, fit, Phase::kShortCircuit);
+    std::optional<VrftAuxiliaryModel> arc;
+    std::optional<std::invalid_argument> arc_error;
+    try {
+      arc = fit(Phase::kArc);
+    } catch (const std::invalid_argument& e) {
+      arc_error = e;
+    }
+    phase_options[0].auxiliary = short_circuit.get();  // its error first, as before
+    if (arc_error) throw *arc_error;
+    phase_options[1].auxiliary = std::move(arc);
+  } catch (const std::invalid_argument& e) {
+    throw fail(e);
+  }
+  {
+    // A long short circuit of the logs (their 90th percentile), for the
+    // arc's onset: the longer the short circuit, the higher the current
+    // at the re-ignition and the larger E_W's offset there.
+    std::vector<std::size_t> lengths;
+    for (const VrftSegment& s : segments.short_circuit) lengths.push_back(s.i_A.size());
+    const std::size_t at = std::min(lengths.size() - 1, lengths.size() * 9 / 10);
+    std::nth_element(lengths.begin(), lengths.begin() + static_cast<std::ptrdiff_t>(at),
+                     lengths.end());
+    const double short_circuit_s = static_cast<double>(lengths[at]) * spec.sample_time_s();
+    for (Phase phase : {Phase::kShortCircuit, Phase::kArc})
+      phase_options[phase == Phase::kArc].onset =
+          VrftPhaseOnset(phase, *phase_options[0].auxiliary, *phase_options[1].auxiliary, spec,
+                         short_circuit_s);
+  }
+  VrftPhaseResult results[2];
+  try {
+    std::future<VrftPhaseResult> short_circuit =
+        std::async(std::launch::async, [&] {
+          return DesignPhaseVrft(Phase::kShortCircuit, segments.short_circuit, spec,
+                                 phase_options[0]);
+        });
+    std::optional<std::invalid_argument> arc_error;
+    try {
+      results[1] = DesignPhaseVrft(Phase::kArc, segments.arc, spec, phase_options[1]);
+    } catch (const std::invalid_argument& e) {
+      arc_error = e;
+    }
+    results[0] = short_circuit.get();
+    if (arc_error) throw *arc_error;
+  } catch (const std::invalid_argument& e) {
+    throw fail(e);
+  }
+  for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
+    VrftPhaseResult result = std::move(results[phase == Phase::kArc]);
+    if (const auto& onset = phase_options[phase == Phase::kArc].onset) result.onset = *onset;
     const double t_s = spec.phase(phase).settling_time_s;
     bool phase_meets = result.gains_valid && result.predicted_stable &&
                        result.predicted_settling_time_s <= t_s;
@@ -130,6 +200,11 @@ VrftDesign DesignVrft(const VrftPhaseSegments& segments, const ControlSpec& spec
     if (!(result.predicted_settling_time_s <= t_s))
       result.message += "; the loop predicted from the data settles later than the spec's " +
                         std::to_string(t_s * 1e6) + " us";
+    if (result.onset && !(result.predicted_settling_after_switch_s <= t_s)) {
+      phase_meets = false;
+      result.message += "; after a phase change the loop predicted from the data settles "
+                        "later than the spec's " + std::to_string(t_s * 1e6) + " us";
+    }
     meets = meets && phase_meets;
     message << (phase == Phase::kArc ? "\n" : "") << result.message;
     (phase == Phase::kShortCircuit ? design.short_circuit : design.arc) = std::move(result);
@@ -245,11 +320,17 @@ Json VrftPhaseToJson(const VrftPhaseResult& r) {
   j["auxiliary_model"]["a"] = r.auxiliary.a;
   j["auxiliary_model"]["b"] = r.auxiliary.b;
   j["auxiliary_model"]["simulation_rms_A"] = JsonNumber(r.auxiliary.simulation_rms_A);
+  j["auxiliary_model"]["constant"] = JsonNumber(r.auxiliary.constant);
   j["predicted"]["stable"] = r.predicted_stable;
   j["predicted"]["model_reference_error"] = JsonNumber(r.predicted_model_reference_error);
   j["predicted"]["settling_time_s"] = JsonNumber(r.predicted_settling_time_s);
   j["predicted"]["disturbance_peak_A_per_V"] = JsonNumber(r.predicted_disturbance_peak_A);
   j["predicted"]["disturbance_settling_time_s"] = JsonNumber(r.predicted_disturbance_settling_s);
+  j["predicted"]["settling_after_switch_s"] = JsonNumber(r.predicted_settling_after_switch_s);
+  if (r.onset) {
+    j["predicted"]["onset"]["current_A"] = JsonNumber(r.onset->current_A);
+    j["predicted"]["onset"]["e_w_offset_V"] = JsonNumber(r.onset->e_w_offset_V);
+  }
   j["message"] = r.message;
   return j;
 }

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "gmaw/design/controller_design.h"
+#include "gmaw/design/phase_onset.h"
 #include "gmaw/design/vrft.h"
 #include "gmaw/design/vrft_design.h"
 #include "gmaw/controller/discrete_pid.h"
@@ -248,6 +249,75 @@ TEST(VrftReference, TheReferenceModelSettlesWithinItsTargetAndHasUnitGain) {
           << "d " << d << " target " << target;
     }
   }
+}
+
+// The equilibrium and ramp E_W of a first-order arc model written by hand,
+// A = 1 - p q, B = b q, c = -b E_ac: E_eq = R i + E_ac with R = (1 - p) / b,
+// and on a ramp E_eq + r / b = E_eq + L ramp (b = T / L in the limit).
+TEST(VrftOnset, TheAuxiliaryModelsEquilibriumAndRampEwAreTheCircuits) {
+  const double T = 1e-5, R = 0.104, L = 1.8e-4, E_ac = 11.0;
+  const double p = std::exp(-R * T / L), b = (1 - p) / R;
+  VrftAuxiliaryModel arc;
+  arc.order = 1;
+  arc.a = {1.0, -p};
+  arc.b = {0.0, b};
+  arc.constant = -b * E_ac;
+  constexpr double kRounding = 1e-9;  // V, double arithmetic on ~30 V
+  EXPECT_NEAR(VrftEquilibriumEw(arc, 200.0), E_ac + R * 200.0, kRounding);
+  // r / b = ramp T R / (1 - p): L ramp to first order in R T / L.
+  const double ramp = -20000;
+  EXPECT_NEAR(VrftRampEw(arc, 200.0, ramp, T) - VrftEquilibriumEw(arc, 200.0),
+              ramp * T * R / (1 - p), kRounding);
+  EXPECT_NEAR(VrftRampEw(arc, 200.0, ramp, T) - VrftEquilibriumEw(arc, 200.0), L * ramp,
+              0.01 * std::abs(L * ramp));
+  arc.constant = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(VrftEquilibriumEw(arc, 200.0)));
+}
+
+// From the logs alone, what a phase change does (E_W's offset at each
+// onset) is what phase_onset.h computes from the circuit: +21 V at a
+// short-circuit onset, -22 V at a re-ignition after 2.5 ms on the paper's
+// model. The tolerance is the short circuit's slow capacitor mode, which a
+// first-order auxiliary model folds into its constant, and the noise.
+TEST(VrftOnset, TheOffsetsAtThePhaseChangesFromTheLogsAreTheCircuits) {
+  const CircuitModel model = testing::PaperModel();
+  const ControlSpec spec = testing::PaperSpec();
+  const std::vector<WeldLog> logs = {SimulateProcess(model, PrbsExperiment(1, 3.0)).log,
+                                     SimulateProcess(model, PrbsExperiment(2, 3.0)).log};
+  const VrftPhaseSegments segments = SegmentsOf(logs, spec);
+  const VrftAuxiliaryModel sc = FitVrftAuxiliaryModel(segments.short_circuit, {});
+  const VrftAuxiliaryModel arc = FitVrftAuxiliaryModel(segments.arc, {});
+  constexpr double kOffsetTolerance_V = 1.0;
+  for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
+    const std::optional<PhaseOnset> from_data = VrftPhaseOnset(phase, sc, arc, spec, 2.5e-3);
+    ASSERT_TRUE(from_data.has_value());
+    const PhaseOnset circuit = PhaseOnsetOf(model, spec, phase, 2.5e-3);
+    EXPECT_NEAR(from_data->current_A, circuit.current_A, 1e-9) << PhaseName(phase);
+    EXPECT_NEAR(from_data->e_w_offset_V, circuit.e_w_offset_V, kOffsetTolerance_V)
+        << PhaseName(phase);
+  }
+}
+
+// The design judges the arc's references by the loop predicted after a
+// phase change, from the data: the one taken settles there within the
+// spec, and on the circuit the gains then meet the spec, every scenario
+// included, as the model-based design does.
+TEST(VrftOnset, TheArcsGainsSettleAfterAPhaseChangeOnTheCircuitAsPredicted) {
+  const CircuitModel model = testing::PaperModel();
+  const ControlSpec spec = testing::PaperSpec();
+  const std::vector<WeldLog> logs = {SimulateProcess(model, PrbsExperiment(1, 3.0)).log,
+                                     SimulateProcess(model, PrbsExperiment(2, 3.0)).log};
+  VrftOptions options;
+  options.derivative_poles = {0.0};
+  const VrftDesign vrft = DesignVrft(SegmentsOf(logs, spec), spec, options);
+  ASSERT_TRUE(vrft.arc.onset.has_value());
+  EXPECT_LE(vrft.arc.predicted_settling_after_switch_s, spec.arc.settling_time_s) << vrft.message;
+  ControllerDesignOptions design_options;
+  design_options.simulate_closed_loop = false;  // the discrete loop and the scenarios
+  design_options.assess_robustness = false;
+  const ControllerDesign judged = EvaluateController(model, spec, vrft.gains(), design_options);
+  EXPECT_TRUE(judged.arc.meets_spec) << judged.arc.message;
+  EXPECT_LE(judged.arc.discrete_loop.settling_time_after_switch_s, spec.arc.settling_time_s);
 }
 
 TEST(VrftGains, ThetaMapsToTheFirmwaresCoefficients) {

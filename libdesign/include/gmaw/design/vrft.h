@@ -81,6 +81,7 @@
 // responses, the predicted settling time, and the current's response to a
 // 1 V step of E_W (disturbance rejection).
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -88,6 +89,7 @@
 #include <Eigen/Dense>
 
 #include "gmaw/design/control_spec.h"
+#include "gmaw/design/phase_onset.h"
 #include "gmaw/design/pid_gains.h"
 #include "gmaw/design/transfer_function.h"
 #include "gmaw/model/circuit_model.h"
@@ -147,6 +149,21 @@ enum class VrftEstimator { kOutputError, kInstrumentalVariables, kLeastSquares }
 // "output-error" / "instrumental-variables" / "least-squares".
 const char* VrftEstimatorName(VrftEstimator estimator);
 
+// The auxiliary model G_aux(q) = B(q) / A(q) of E_W -> i (A i = B E_W + c).
+struct VrftAuxiliaryModel {
+  int order = 0;
+  int delay_samples = 1;  // E_W's first lag in B: the plant's relative degree
+  std::vector<double> a;  // A = 1 + a_1 q + ... (a[0] = 1)
+  std::vector<double> b;  // B = b_k q^k + ... (b[0..k-1] = 0, k = delay_samples)
+  double simulation_rms_A = 0;  // simulation error over the rows it was judged on
+  // Of (a_1 .. a_n, b_k .. b_k+n-1), the output-error fit's sandwich.
+  Eigen::MatrixXd covariance;
+  // c in the log's own levels (A(1) i = B(1) E_W + c at rest): the median
+  // over the segments of each one's fitted constant, NaN when not fitted.
+  double constant = std::numeric_limits<double>::quiet_NaN();
+  TransferFunction InZ(double sample_time_s) const;
+};
+
 struct VrftOptions {
   VrftEstimator estimator = VrftEstimator::kOutputError;
   // T_d settles within this fraction of the spec's settling time: the
@@ -185,6 +202,15 @@ struct VrftOptions {
   // The order of the AR noise model the refinement fits to its equation
   // error (0: white noise assumed).
   int noise_model_order = 4;
+  // The phase's auxiliary model, fitted already (FitVrftAuxiliaryModel):
+  // used as it is instead of fitted again.
+  std::optional<VrftAuxiliaryModel> auxiliary;
+  // What a phase change does to this phase's loop, from the data of both
+  // phases (VrftPhaseOnset). With it a reference is judged by the
+  // predicted loop's settling after a phase change (the model-based
+  // path's AnalyseLoop on G_aux); without it, by its step within
+  // 0.6 of the settling time.
+  std::optional<PhaseOnset> onset;
   // A gain whose relative standard error exceeds this is "not well
   // determined by these logs".
   double determined_relative_error = 0.2;
@@ -194,18 +220,6 @@ struct VrftOptions {
 
   // Throws std::invalid_argument naming the values unless they make sense.
   void Validate() const;
-};
-
-// The auxiliary model G_aux(q) = B(q) / A(q) of E_W -> i (A i = B E_W + c).
-struct VrftAuxiliaryModel {
-  int order = 0;
-  int delay_samples = 1;  // E_W's first lag in B: the plant's relative degree
-  std::vector<double> a;  // A = 1 + a_1 q + ... (a[0] = 1)
-  std::vector<double> b;  // B = b_k q^k + ... (b[0..k-1] = 0, k = delay_samples)
-  double simulation_rms_A = 0;  // simulation error over the rows it was judged on
-  // Of (a_1 .. a_n, b_k .. b_k+n-1), the output-error fit's sandwich.
-  Eigen::MatrixXd covariance;
-  TransferFunction InZ(double sample_time_s) const;
 };
 
 struct VrftPhaseResult {
@@ -253,6 +267,9 @@ struct VrftPhaseResult {
   double predicted_settling_time_s = 0;
   double predicted_disturbance_settling_s = 0;  // 1 V step of E_W
   double predicted_disturbance_peak_A = 0;
+  // After a phase change (options.onset given; NaN otherwise).
+  double predicted_settling_after_switch_s = std::numeric_limits<double>::quiet_NaN();
+  std::optional<PhaseOnset> onset;  // the one judged with, from the data
   std::string message;
 };
 
@@ -261,6 +278,36 @@ struct VrftPhaseResult {
 // which.
 VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& segments,
                                 const ControlSpec& spec, const VrftOptions& options = {});
+
+// The auxiliary model of one phase from its segments, as DesignPhaseVrft
+// fits it (orders and delays of `options`), with its constant. Throws
+// std::invalid_argument when no stable model fits.
+VrftAuxiliaryModel FitVrftAuxiliaryModel(const std::vector<VrftSegment>& segments,
+                                         const VrftOptions& options);
+
+// The E_W that holds a phase's current at i_A, from its auxiliary model,
+//   E_eq(i) = (A(1) i - c) / B(1),
+// and the E_W that moves it along a ramp of ramp_A_per_s through i_A
+// (i(k) = i_A + r k with r = ramp T, E_W(k) = E + s k):
+//   E = E_eq(i_A) + (s B'(1) - r A'(1)) / B(1),  s = r A(1) / B(1),
+// A'(1) = sum j a_j and B'(1) = sum j b_j (for the arc's b q / (1 - p q),
+// E - E_eq = r / b = L ramp). NaN without a constant or when B(1) = 0.
+double VrftEquilibriumEw(const VrftAuxiliaryModel& model, double i_A);
+double VrftRampEw(const VrftAuxiliaryModel& model, double i_A, double ramp_A_per_s,
+                  double sample_time_s);
+
+// A phase change as phase_onset.h has it, from the data's auxiliary
+// models of both phases instead of the circuit:
+//   short-circuit onset: i_sw = I_floor, E_W carried = E_eq,arc(I_floor)
+//     (the arc held at its floor);
+//   arc onset: i_sw = I_floor + alpha_sc t_sc, E_W carried = the short
+//     circuit's ramp E_W at i_sw, t_sc = short_circuit_s (the logs'
+//     median short circuit);
+//   d = E_W carried - E_eq,phase(i_sw).
+// Empty when a model has no constant or d is not finite.
+std::optional<PhaseOnset> VrftPhaseOnset(Phase phase, const VrftAuxiliaryModel& short_circuit,
+                                         const VrftAuxiliaryModel& arc, const ControlSpec& spec,
+                                         double short_circuit_s);
 
 // The reference model's b0 for a settling time target (see above) and
 // its step's settling time; T_d itself.
