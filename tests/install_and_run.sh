@@ -34,7 +34,9 @@ gmaw-pipeline --quiet -o out
 for file in model.json design.json gain_table.hpp gmaw_fw.elf gmaw_fw.bin gmaw_fw.hex metrics.json report.html; do
   [[ -s out/$file ]] || fail "the installed pipeline wrote no out/$file"
 done
-grep -q "$share/data/openloop-paper.csv" out/model.json ||
+# The installed log, recorded relative to the working folder when it lies
+# under it (as here: the prefix is inside this folder).
+grep -Eq "\"($share/|${share#"$out"/}/)data/openloop-paper.csv\"" out/model.json ||
   fail "out/model.json was not fitted to the installed sample log $share/data/openloop-paper.csv"
 # Package data is never written: the firmware it built is the output
 # folder's own copy of the template.

@@ -1,7 +1,9 @@
 #include "gmaw/design/vrft_design.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <exception>
 #include <future>
 #include <limits>
 #include <optional>
@@ -17,6 +19,25 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
+
+// f(short circuit) on a second thread and f(arc) on this one: the two
+// phases' fits and designs are independent, and the results come back in
+// the same order whichever finishes first (the short circuit's error
+// first, as when they ran one after the other).
+template <class F>
+auto OnBothPhases(const F& f) -> std::array<decltype(f(Phase::kArc)), 2> {
+  auto short_circuit = std::async(std::launch::async, f, Phase::kShortCircuit);
+  std::optional<decltype(f(Phase::kArc))> arc;
+  std::exception_ptr arc_error;
+  try {
+    arc = f(Phase::kArc);
+  } catch (...) {
+    arc_error = std::current_exception();
+  }
+  auto first = short_circuit.get();
+  if (arc_error) std::rethrow_exception(arc_error);
+  return {std::move(first), std::move(*arc)};
+}
 
 Json Vector(const Eigen::VectorXd& v) {
   Json j = Json::array();
@@ -125,9 +146,6 @@ VrftDesign DesignVrft(const VrftPhaseSegments& segments, const ControlSpec& spec
   };
   // Both phases' auxiliary models first: a phase change is judged with the
   // other phase's (VrftPhaseOnset).
-  // The two phases' fits and designs are independent: each runs on its
-  // own thread (the short circuit's on a second one), the results taken
-  // in the same order whatever finishes first.
   VrftOptions phase_options[2] = {options_for(Phase::kShortCircuit), options_for(Phase::kArc)};
   const auto fit = [&](Phase phase) {
     const VrftOptions& o = phase_options[phase == Phase::kArc];
@@ -140,18 +158,9 @@ VrftDesign DesignVrft(const VrftPhaseSegments& segments, const ControlSpec& spec
     }
   };
   try {
-    std::future<VrftAuxiliaryModel> short_circuit =
-        std::async(std::launch::async, fit, Phase::kShortCircuit);
-    std::optional<VrftAuxiliaryModel> arc;
-    std::optional<std::invalid_argument> arc_error;
-    try {
-      arc = fit(Phase::kArc);
-    } catch (const std::invalid_argument& e) {
-      arc_error = e;
-    }
-    phase_options[0].auxiliary = short_circuit.get();  // its error first, as before
-    if (arc_error) throw *arc_error;
-    phase_options[1].auxiliary = std::move(arc);
+    auto models = OnBothPhases(fit);
+    phase_options[0].auxiliary = std::move(models[0]);
+    phase_options[1].auxiliary = std::move(models[1]);
   } catch (const std::invalid_argument& e) {
     throw fail(e);
   }
@@ -170,21 +179,12 @@ VrftDesign DesignVrft(const VrftPhaseSegments& segments, const ControlSpec& spec
           VrftPhaseOnset(phase, *phase_options[0].auxiliary, *phase_options[1].auxiliary, spec,
                          short_circuit_s);
   }
-  VrftPhaseResult results[2];
+  std::array<VrftPhaseResult, 2> results;
   try {
-    std::future<VrftPhaseResult> short_circuit =
-        std::async(std::launch::async, [&] {
-          return DesignPhaseVrft(Phase::kShortCircuit, segments.short_circuit, spec,
-                                 phase_options[0]);
-        });
-    std::optional<std::invalid_argument> arc_error;
-    try {
-      results[1] = DesignPhaseVrft(Phase::kArc, segments.arc, spec, phase_options[1]);
-    } catch (const std::invalid_argument& e) {
-      arc_error = e;
-    }
-    results[0] = short_circuit.get();
-    if (arc_error) throw *arc_error;
+    results = OnBothPhases([&](Phase phase) {
+      return DesignPhaseVrft(phase, segments.phase(phase), spec,
+                             phase_options[phase == Phase::kArc]);
+    });
   } catch (const std::invalid_argument& e) {
     throw fail(e);
   }

@@ -61,8 +61,27 @@ std::string DefaultDataDir() {
   return (fs::path(GMAW_SOURCE_TREE_DIR) / "data").string();
 }
 
+namespace {
+
+// A default input's path relative to the working folder when it lies
+// under it (the main job runs from the source tree: "data/spec-paper.json"),
+// else as it is: the files that record their inputs' paths (model.json,
+// design.json) and the hashes of those files then do not depend on where
+// the tree was cloned.
+fs::path Proximate(const fs::path& path) {
+  std::error_code error;
+  const fs::path here = fs::current_path(error);
+  if (error || !path.is_absolute()) return path;
+  const fs::path relative = fs::weakly_canonical(path, error).lexically_relative(
+      fs::weakly_canonical(here, error));
+  if (error || relative.empty() || *relative.begin() == "..") return path;
+  return relative;
+}
+
+}  // namespace
+
 void PipelineOptions::ApplyDefaults() {
-  const fs::path data = DefaultDataDir();
+  const fs::path data = Proximate(DefaultDataDir());
   if (log_paths.empty()) {
     log_paths.push_back((data / "openloop-paper.csv").string());
     if (machine_path.empty()) machine_path = (data / "machine-paper.json").string();
