@@ -5,6 +5,7 @@
 #include <numeric>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -461,11 +462,28 @@ VrftAuxiliaryModel RefineOutputError(const PhaseData& data, const VrftAuxiliaryM
 // The covariance of (a_1 .. a_n, b_k .. b_k+n-1): the sandwich
 // H^-1 S H^-1 of the reduced Gauss-Newton matrix H and the segments'
 // scores S (the noise correlated within a segment, independent between
-// them), at the model given.
-Eigen::MatrixXd OutputErrorCovariance(const PhaseData& data, const VrftAuxiliaryModel& model) {
-  const OutputErrorPass pass = OutputErrorEvaluate(data, model, true);
+// them), from a pass with derivatives at the model.
+Eigen::MatrixXd OutputErrorCovariance(const OutputErrorPass& pass) {
   const Eigen::MatrixXd H_inv = pass.H.inverse();
   return H_inv * pass.S * H_inv;
+}
+
+// A(1), A'(1) = sum j a_j, B(1) and B'(1) = sum j b_j of an auxiliary
+// model: its gains at rest and on a ramp.
+struct ValuesAtOne {
+  double A = 0, dA = 0, B = 0, dB = 0;
+};
+ValuesAtOne AtOne(const VrftAuxiliaryModel& model) {
+  ValuesAtOne v;
+  for (std::size_t j = 0; j < model.a.size(); ++j) {
+    v.A += model.a[j];
+    v.dA += static_cast<double>(j) * model.a[j];
+  }
+  for (std::size_t j = 0; j < model.b.size(); ++j) {
+    v.B += model.b[j];
+    v.dB += static_cast<double>(j) * model.b[j];
+  }
+  return v;
 }
 
 // Refined instrumental variables for the ARX model A(q) i = B(q) E_W + c
@@ -595,16 +613,16 @@ VrftAuxiliaryModel AuxiliaryModel(const PhaseData& data, const VrftOptions& opti
         " samples had a pole outside radius 1.02 or near z = -1, or the segments were too short "
         "(a source or sensor lag beyond the delays allowed: try a longer --vrft-max-delay; or "
         "E_W is not excited)");
-  best->covariance = OutputErrorCovariance(data, *best);
+  const OutputErrorPass pass = OutputErrorEvaluate(data, *best, true);
+  best->covariance = OutputErrorCovariance(pass);
   // The constant in the log's levels: A y = B u + c_s with y = i - i_0 and
   // u = E_W - u_0 gives c = c_s - B(1) u_0 + A(1) i_0.
-  const OutputErrorPass pass = OutputErrorEvaluate(data, *best, false);
-  const double A1 = std::accumulate(best->a.begin(), best->a.end(), 0.0);
-  const double B1 = std::accumulate(best->b.begin(), best->b.end(), 0.0);
+  const ValuesAtOne at_one = AtOne(*best);
   std::vector<double> constants;
   for (std::size_t j = 0; j < pass.segments.size(); ++j) {
     const std::size_t s = pass.segments[j];
-    if (s < data.u0.size()) constants.push_back(pass.constants[j] - B1 * data.u0[s] + A1 * data.y0[s]);
+    if (s < data.u0.size())
+      constants.push_back(pass.constants[j] - at_one.B * data.u0[s] + at_one.A * data.y0[s]);
   }
   if (!constants.empty()) {
     std::nth_element(constants.begin(),
@@ -752,12 +770,11 @@ Eigen::MatrixXd OutputErrorThetaCovariance(const PhaseData& data, const VrftAuxi
   // Only the simulated current's regressors change with G_aux.
   const auto theta_of = [&](const VrftAuxiliaryModel& m) {
     ReferenceSignals f = filtered;
-    std::vector<Signal> x;
     for (std::size_t s = 0; s < data.u.size(); ++s) {
-      x.push_back(Forced(m, data.u[s]));
-      f.zP[s] = Filter(f.numerator_P, f.denominator_D2, x[s]);
-      f.zI[s] = Filter(f.numerator_I, f.denominator_D2, x[s]);
-      if (!f.zD.empty()) f.zD[s] = Filter(f.numerator_D, f.denominator_D2, x[s]);
+      const Signal x = Forced(m, data.u[s]);
+      f.zP[s] = Filter(f.numerator_P, f.denominator_D2, x);
+      f.zI[s] = Filter(f.numerator_I, f.denominator_D2, x);
+      if (a_d != 0.0) f.zD[s] = Filter(f.numerator_D, f.denominator_D2, x);
     }
     const Regression reg = BuildRegression(data, f, a_d, tolerance);
     return SolveScaled(reg.Z, reg.Z, reg.t);
@@ -1276,26 +1293,17 @@ VrftAuxiliaryModel FitVrftAuxiliaryModel(const std::vector<VrftSegment>& segment
 }
 
 double VrftEquilibriumEw(const VrftAuxiliaryModel& model, double i_A) {
-  const double A1 = std::accumulate(model.a.begin(), model.a.end(), 0.0);
-  const double B1 = std::accumulate(model.b.begin(), model.b.end(), 0.0);
-  if (!std::isfinite(model.constant) || B1 == 0.0) return std::numeric_limits<double>::quiet_NaN();
-  return (A1 * i_A - model.constant) / B1;
+  const ValuesAtOne v = AtOne(model);
+  if (!std::isfinite(model.constant) || v.B == 0.0) return std::numeric_limits<double>::quiet_NaN();
+  return (v.A * i_A - model.constant) / v.B;
 }
 
 double VrftRampEw(const VrftAuxiliaryModel& model, double i_A, double ramp_A_per_s,
                   double sample_time_s) {
-  double A1 = 0, dA = 0, B1 = 0, dB = 0;
-  for (std::size_t j = 0; j < model.a.size(); ++j) {
-    A1 += model.a[j];
-    dA += static_cast<double>(j) * model.a[j];
-  }
-  for (std::size_t j = 0; j < model.b.size(); ++j) {
-    B1 += model.b[j];
-    dB += static_cast<double>(j) * model.b[j];
-  }
+  const ValuesAtOne v = AtOne(model);
   const double r = ramp_A_per_s * sample_time_s;
-  const double s = B1 != 0.0 ? r * A1 / B1 : std::numeric_limits<double>::quiet_NaN();
-  return VrftEquilibriumEw(model, i_A) + (s * dB - r * dA) / B1;
+  const double s = v.B != 0.0 ? r * v.A / v.B : std::numeric_limits<double>::quiet_NaN();
+  return VrftEquilibriumEw(model, i_A) + (s * v.dB - r * v.dA) / v.B;
 }
 
 std::optional<PhaseOnset> VrftPhaseOnset(Phase phase, const VrftAuxiliaryModel& short_circuit,
@@ -1418,6 +1426,9 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
     VrftReference reference;
     double a_d = 0;
     Regression reg;
+    // The reference's filtered signals the regression was built from (the
+    // output-error covariance shifts G_aux in them).
+    std::shared_ptr<const ReferenceSignals> filtered;
     Eigen::VectorXd theta_oe, theta_iv, theta_ls;
     PidGains gains;
     Prediction prediction;
@@ -1443,14 +1454,15 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
     const TransferFunction reference_tf = reference.InZ(T);
     const bool with_derivative =
         std::any_of(derivative_poles.begin(), derivative_poles.end(), [](double a) { return a != 0.0; });
-    const ReferenceSignals filtered =
-        FilterForReference(data, x, A_u, reference, d, with_derivative);
+    const auto filtered = std::make_shared<const ReferenceSignals>(
+        FilterForReference(data, x, A_u, reference, d, with_derivative));
     std::optional<Candidate> best;
     for (double a_d : derivative_poles) {
       Candidate c;
       c.reference = reference;
       c.a_d = a_d;
-      c.reg = BuildRegression(data, filtered, a_d, options.transient_tolerance);
+      c.filtered = filtered;
+      c.reg = BuildRegression(data, *filtered, a_d, options.transient_tolerance);
       if (c.reg.t.size() < 10 * c.reg.Phi.cols()) {
         last_problem = "the segments are shorter than the filters' transient (" +
                        std::to_string(c.reg.transient_rows) + " samples)";
@@ -1671,9 +1683,8 @@ VrftPhaseResult DesignPhaseVrft(Phase phase, const std::vector<VrftSegment>& seg
   if (refined_covariance) {
     result.covariance = *refined_covariance;
   } else if (output_error) {
-    result.covariance = OutputErrorThetaCovariance(
-        data, result.auxiliary, FilterForReference(data, x, A_u, c.reference, d, c.a_d != 0.0), c.a_d,
-        options.transient_tolerance);
+    result.covariance = OutputErrorThetaCovariance(data, result.auxiliary, *c.filtered, c.a_d,
+                                                   options.transient_tolerance);
   } else {
     result.covariance = Covariance(
         c.reg, options.estimator == VrftEstimator::kLeastSquares ? c.reg.Phi : c.reg.Z, residual);
