@@ -34,7 +34,7 @@ import math
 import os
 import sys
 
-from run_files import read_json, read_text
+from run_files import log_rows, read_json, read_text
 
 DIDT_TOLERANCE = 0.03          # of each ramp
 SC_TARGET_A_PER_MS = 60.0
@@ -60,23 +60,14 @@ def lost_current(log_path, threshold_V):
     current), after the first LOST_SKIP_S; (None, None) without a log."""
     arc = lost = 0
     lowest = math.inf
-    header = None
     try:
         f = open(log_path)
     except OSError:
         return None, None
     with f:
-        for line in f:
-            if line.startswith("#"):
+        for t, current, u_arc in log_rows(f, ("t_s", "i_w_A", "u_arc_V")):
+            if t < LOST_SKIP_S or u_arc < threshold_V:
                 continue
-            fields = line.rstrip("\n").split(",")
-            if header is None:
-                header = fields
-                t_col, i_col, u_col = (header.index(k) for k in ("t_s", "i_w_A", "u_arc_V"))
-                continue
-            if float(fields[t_col]) < LOST_SKIP_S or float(fields[u_col]) < threshold_V:
-                continue
-            current = float(fields[i_col])
             arc += 1
             lost += current < LOST_CURRENT_A
             lowest = min(lowest, current)

@@ -19,6 +19,8 @@ import json
 import math
 import sys
 
+from run_files import log_rows
+
 model_path, spec_path, logs = sys.argv[1], sys.argv[2], sys.argv[3:]
 model = json.load(open(model_path))
 spec = json.load(open(spec_path))
@@ -34,19 +36,8 @@ sigma2 = NOISE_SD_A ** 2 + 1.0 / 12.0
 info = [[0.0, 0.0], [0.0, 0.0]]
 segments = rows = 0
 for path in logs:
-    e_w, u_arc = [], []
     with open(path) as f:
-        header = None
-        for line in f:
-            if line.startswith("#"):
-                continue
-            cells = line.rstrip("\n").split(",")
-            if header is None:
-                header = cells
-                iu, ia = header.index("e_w_V"), header.index("u_arc_V")
-                continue
-            e_w.append(float(cells[iu]))
-            u_arc.append(float(cells[ia]))
+        e_w, u_arc = (list(c) for c in zip(*log_rows(f, ("e_w_V", "u_arc_V"))))
     arc = [v >= threshold for v in u_arc]
     k = 0
     while k < len(arc):
