@@ -279,14 +279,28 @@ TEST(VrftOnset, TheAuxiliaryModelsEquilibriumAndRampEwAreTheCircuits) {
 // short-circuit onset, -22 V at a re-ignition after 2.5 ms on the paper's
 // model. The tolerance is the short circuit's slow capacitor mode, which a
 // first-order auxiliary model folds into its constant, and the noise.
-TEST(VrftOnset, TheOffsetsAtThePhaseChangesFromTheLogsAreTheCircuits) {
+// Two independent 2 s PRBS logs of the paper's model with 3 A of noise,
+// simulated once for the suite.
+class VrftOnPaperLogs : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const CircuitModel model = testing::PaperModel();
+    segments_ = new VrftPhaseSegments(
+        SegmentsOf({SimulateProcess(model, PrbsExperiment(1, 3.0)).log,
+                    SimulateProcess(model, PrbsExperiment(2, 3.0)).log},
+                   testing::PaperSpec()));
+  }
+  static void TearDownTestSuite() { delete segments_; }
+  static VrftPhaseSegments* segments_;
+};
+
+VrftPhaseSegments* VrftOnPaperLogs::segments_ = nullptr;
+
+TEST_F(VrftOnPaperLogs, TheOffsetsAtThePhaseChangesFromTheLogsAreTheCircuits) {
   const CircuitModel model = testing::PaperModel();
   const ControlSpec spec = testing::PaperSpec();
-  const std::vector<WeldLog> logs = {SimulateProcess(model, PrbsExperiment(1, 3.0)).log,
-                                     SimulateProcess(model, PrbsExperiment(2, 3.0)).log};
-  const VrftPhaseSegments segments = SegmentsOf(logs, spec);
-  const VrftAuxiliaryModel sc = FitVrftAuxiliaryModel(segments.short_circuit, {});
-  const VrftAuxiliaryModel arc = FitVrftAuxiliaryModel(segments.arc, {});
+  const VrftAuxiliaryModel sc = FitVrftAuxiliaryModel(segments_->short_circuit, {});
+  const VrftAuxiliaryModel arc = FitVrftAuxiliaryModel(segments_->arc, {});
   constexpr double kOffsetTolerance_V = 1.0;
   for (Phase phase : {Phase::kShortCircuit, Phase::kArc}) {
     const std::optional<PhaseOnset> from_data = VrftPhaseOnset(phase, sc, arc, spec, 2.5e-3);
@@ -302,14 +316,12 @@ TEST(VrftOnset, TheOffsetsAtThePhaseChangesFromTheLogsAreTheCircuits) {
 // phase change, from the data: the one taken settles there within the
 // spec, and on the circuit the gains then meet the spec, every scenario
 // included, as the model-based design does.
-TEST(VrftOnset, TheArcsGainsSettleAfterAPhaseChangeOnTheCircuitAsPredicted) {
+TEST_F(VrftOnPaperLogs, TheArcsGainsSettleAfterAPhaseChangeOnTheCircuitAsPredicted) {
   const CircuitModel model = testing::PaperModel();
   const ControlSpec spec = testing::PaperSpec();
-  const std::vector<WeldLog> logs = {SimulateProcess(model, PrbsExperiment(1, 3.0)).log,
-                                     SimulateProcess(model, PrbsExperiment(2, 3.0)).log};
   VrftOptions options;
   options.derivative_poles = {0.0};
-  const VrftDesign vrft = DesignVrft(SegmentsOf(logs, spec), spec, options);
+  const VrftDesign vrft = DesignVrft(*segments_, spec, options);
   ASSERT_TRUE(vrft.arc.onset.has_value());
   EXPECT_LE(vrft.arc.predicted_settling_after_switch_s, spec.arc.settling_time_s) << vrft.message;
   ControllerDesignOptions design_options;
