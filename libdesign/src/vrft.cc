@@ -198,6 +198,13 @@ constexpr double kRefinedAgreement = 3.5;
 // this are alike: the one of less gain is taken.
 constexpr double kPeakTie = 1e-3;
 
+// The refusal of a phase whose E_W the logs do not excite.
+std::invalid_argument NotExcited() {
+  return std::invalid_argument(
+      "E_W does not vary enough in this phase's segments: VRFT needs an excited log "
+      "(gmaw-sim --excitation prbs, or the firmware's excitation build)");
+}
+
 // The AR whitening polynomial A_u of E_W, each segment taken relative to
 // its mean.
 QPolynomial WhiteningFilter(const PhaseData& data, int order) {
@@ -226,10 +233,7 @@ QPolynomial WhiteningFilter(const PhaseData& data, int order) {
   XtX = XtX.selfadjointView<Eigen::Lower>();
   Eigen::FullPivLU<Eigen::MatrixXd> lu(XtX);
   lu.setThreshold(1e-10);
-  if (lu.rank() < order || !(tt > 0))
-    throw std::invalid_argument(
-        "E_W does not vary enough in this phase's segments: VRFT needs an excited log "
-        "(gmaw-sim --excitation prbs, or the firmware's excitation build)");
+  if (lu.rank() < order || !(tt > 0)) throw NotExcited();
   const Eigen::VectorXd a = lu.solve(Xtt);
   QPolynomial A(static_cast<std::size_t>(order) + 1);
   A[0] = 1.0;
@@ -1289,6 +1293,12 @@ VrftAuxiliaryModel FitVrftAuxiliaryModel(const std::vector<VrftSegment>& segment
   options.Validate();
   const PhaseData data = PhaseDataOf(segments);
   if (data.u.empty()) throw std::invalid_argument("no segment to fit an auxiliary model to");
+  // E_W constant in every segment (each taken relative to its first
+  // sample): no model to fit, and the whitening would refuse it too.
+  if (std::all_of(data.u.begin(), data.u.end(), [](const Signal& u) {
+        return std::all_of(u.begin(), u.end(), [](double v) { return v == 0.0; });
+      }))
+    throw NotExcited();
   return AuxiliaryModel(data, options);
 }
 

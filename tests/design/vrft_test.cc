@@ -386,6 +386,7 @@ TEST(VrftLogs, AConstantEwIsRefusedAsNotExcited) {
     ADD_FAILURE() << "a constant E_W was taken";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("excited"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("E_W does not vary"), std::string::npos) << e.what();
   }
 }
 
